@@ -1,0 +1,297 @@
+"""Ride-quality assessment: covariance, frequency-domain and time-domain RMS.
+
+The three methods of thesis chapter 3, each applied to any linear model with
+named track inputs ``w_front`` and ``w_rear`` (the rear input is the front one
+delayed by ``p.delay``). Other inputs (actuator forces, voltages) are held at
+zero, so pass a closed loop to assess a controlled vehicle.
+
+Exact covariance with a delayed input
+-------------------------------------
+With ``x' = A x + B_f w(t) + B_r w(t - tau)`` and ``E[w(t) w(s)] = q
+delta(t - s)``, the stationary covariance is
+
+    P = q (P_ff + P_rr + e^{A tau} X + X^T e^{A^T tau}),
+
+where ``A P_ff + P_ff A^T + B_f B_f^T = 0``, likewise ``P_rr``, and the cross
+term solves ``A X + X A^T + B_f B_r^T = 0``: the front input at time t - s - tau
+meets the rear input at time t - s, so the cross integral is
+``int_0^inf e^{A(s+tau)} B_f B_r^T e^{A^T s} ds = e^{A tau} X``. Because
+``e^{A tau}`` commutes with ``A``, this equals one Lyapunov equation whose
+source is ``B_f B_f^T + B_r B_r^T + e^{A tau} B_f B_r^T + B_r B_f^T e^{A^T tau}``,
+which is the thesis's (3.22) read with L as the front wheelset. Both routes are
+implemented (``method="exact"`` and ``method="thesis"``) and agree to rounding.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.signal import lfilter
+
+from .params import VehicleParams, GRAVITY
+from .track import white_noise_intensity, velocity_psd, random_track, pulse_input
+
+__all__ = ["UnstableSystemError", "state_covariance", "rms", "rms_frequency",
+           "rms_time", "psd", "track_response", "frequency_response",
+           "simulate", "pulse_response", "to_display", "TRACK_INPUTS"]
+
+TRACK_INPUTS = ("w_front", "w_rear")
+COVARIANCE_METHODS = ("exact", "thesis", "independent", "swapped")
+
+
+class UnstableSystemError(ValueError):
+    """Raised when a stationary RMS is asked of a system that is not stable."""
+
+
+def _index(labels, names, what):
+    lookup = {name: i for i, name in enumerate(labels)}
+    missing = [n for n in names if n not in lookup]
+    if missing:
+        raise KeyError(f"{what} {missing} not found; available: {list(labels)}")
+    return [lookup[n] for n in names]
+
+
+def _check_stable(A):
+    if A.size == 0:
+        return
+    eig = np.linalg.eigvals(A)
+    worst = eig.real.max()
+    if not worst < -1e-9 * max(1.0, np.abs(eig).max()):
+        raise UnstableSystemError(
+            f"system is not asymptotically stable (largest real part of an "
+            f"eigenvalue is {worst:.3g} 1/s): no stationary RMS exists")
+
+
+def _parts(sys, outputs):
+    if getattr(sys, "dt", 0) not in (0, None):
+        raise ValueError("a continuous-time system is required (sys.dt must be 0)")
+    outputs = list(sys.output_labels) if outputs is None else list(outputs)
+    out = _index(sys.output_labels, outputs, "outputs")
+    w = _index(sys.input_labels, TRACK_INPUTS, "track inputs")
+    A = np.asarray(sys.A, float)
+    Bw = np.asarray(sys.B, float)[:, w]
+    C = np.asarray(sys.C, float)[out]
+    Dw = np.asarray(sys.D, float)[np.ix_(out, w)]
+    return outputs, A, Bw, C, Dw
+
+
+def state_covariance(sys, p: VehicleParams, method: str = "exact") -> np.ndarray:
+    """Stationary state covariance under the thesis track (m, m/s, ... squared).
+
+    ``method``:
+      * ``"exact"``: self terms plus the cross term ``e^{A tau} X`` (module doc);
+      * ``"thesis"``: the single Lyapunov equation of (3.22)-(3.23), L = front;
+      * ``"independent"``: ignores the front/rear correlation (a common shortcut);
+      * ``"swapped"``: (3.22) with the delay put on the wrong input, shown only to
+        measure how much the reading of (3.22) matters.
+    """
+    if method not in COVARIANCE_METHODS:
+        raise ValueError(f"method must be one of {COVARIANCE_METHODS}, got {method!r}")
+    _, A, Bw, _, _ = _parts(sys, outputs=[])
+    _check_stable(A)
+    q = white_noise_intensity(p)
+    Bf, Br = Bw[:, [0]], Bw[:, [1]]
+    E = sla.expm(A * p.delay)
+    lyap = sla.solve_continuous_lyapunov
+    if method == "exact":
+        Pff = lyap(A, -Bf @ Bf.T)
+        Prr = lyap(A, -Br @ Br.T)
+        X = lyap(A, -Bf @ Br.T)
+        cross = E @ X
+        P = Pff + Prr + cross + cross.T
+    else:
+        source = Bf @ Bf.T + Br @ Br.T
+        if method == "thesis":
+            source = source + E @ Bf @ Br.T + Br @ Bf.T @ E.T
+        elif method == "swapped":
+            source = source + E @ Br @ Bf.T + Bf @ Br.T @ E.T
+        P = lyap(A, -source)
+    P = 0.5 * (P + P.T)
+    return q * P
+
+
+def rms(sys, p: VehicleParams, outputs=None, method: str = "exact") -> dict:
+    """RMS of the outputs under the random track, by covariance analysis.
+
+    Returns ``{output_name: rms}`` in the outputs' SI units (m/s^2, m, N, V).
+    Raises :class:`UnstableSystemError` for an unstable system and
+    ``ValueError`` when an output has direct feedthrough from the track
+    (its variance under white noise is infinite).
+
+    >>> from railvib.params import thesis_defaults
+    >>> from railvib.model import vehicle
+    >>> p = thesis_defaults()
+    >>> r = rms(vehicle(p, flexible=False), p)
+    >>> round(100 * r["acc_C"] / 9.81, 2)     # %g
+    1.65
+    """
+    outputs, A, Bw, C, Dw = _parts(sys, outputs)
+    bad = [o for o, row in zip(outputs, Dw) if np.any(row != 0)]
+    if bad:
+        raise ValueError(f"outputs {bad} have direct feedthrough from the track "
+                         "input: the system is not strictly proper and their RMS "
+                         "under white noise is infinite")
+    P = state_covariance(sys, p, method)
+    var = np.einsum("ij,jk,ik->i", C, P, C)
+    return {o: float(np.sqrt(abs(v))) for o, v in zip(outputs, var)}
+
+
+def frequency_response(sys, f, inputs, outputs=None) -> np.ndarray:
+    """Complex frequency response H(j 2 pi f), shape (n_outputs, n_inputs, n_f).
+
+    Evaluated through the eigen-decomposition of A (fast on dense grids), with
+    a direct solve per frequency when A is badly conditioned for it.
+    """
+    outputs = list(sys.output_labels) if outputs is None else list(outputs)
+    out = _index(sys.output_labels, outputs, "outputs")
+    inp = _index(sys.input_labels, inputs, "inputs")
+    A = np.asarray(sys.A, float)
+    B = np.asarray(sys.B, float)[:, inp]
+    C = np.asarray(sys.C, float)[out]
+    D = np.asarray(sys.D, float)[np.ix_(out, inp)]
+    s = 2j * np.pi * np.asarray(f, dtype=float)
+    lam, V = np.linalg.eig(A) if A.size else (np.zeros(0), np.zeros((0, 0)))
+    if A.size == 0:
+        return np.repeat(D[:, :, None], s.size, axis=2).astype(complex)
+    if np.linalg.cond(V) < 1e8:
+        CV = C @ V
+        VB = np.linalg.solve(V, B)
+        H = np.einsum("ok,kf,ki->oif", CV, 1.0 / (s[None, :] - lam[:, None]), VB)
+    else:
+        n = A.shape[0]
+        H = np.stack([C @ np.linalg.solve(sk * np.eye(n) - A, B) for sk in s], axis=2)
+    return H + D[:, :, None]
+
+
+def track_response(sys, p: VehicleParams, f, outputs=None) -> np.ndarray:
+    """H(j w) = H_f(j w) + H_r(j w) e^{-j w tau} (3.11), shape (n_outputs, n_f)."""
+    H = frequency_response(sys, f, TRACK_INPUTS, outputs)
+    phase = np.exp(-2j * np.pi * np.asarray(f, float) * p.delay)
+    return H[:, 0, :] + H[:, 1, :] * phase[None, :]
+
+
+def psd(sys, p: VehicleParams, f, outputs=None) -> dict:
+    """One-sided PSD of each output under the thesis track, (unit)^2/Hz.
+
+    ``S_y(f) = |H(j 2 pi f)|^2 S_w(f)`` (3.10) with the flat velocity spectrum
+    (3.9) and the delay of (3.11).
+    """
+    outputs = list(sys.output_labels) if outputs is None else list(outputs)
+    H = track_response(sys, p, f, outputs)
+    level = velocity_psd(np.asarray(f, float), p)
+    return {o: np.abs(H[k]) ** 2 * level for k, o in enumerate(outputs)}
+
+
+def rms_frequency(sys, p: VehicleParams, outputs=None, f_max: float = 200.0,
+                  n_points: int = 400_001) -> dict:
+    """RMS by integrating the PSD from 0 to ``f_max`` Hz (3.12), trapezoidal rule.
+
+    An independent check of :func:`rms`: it never solves a Lyapunov equation.
+    """
+    outputs, A, Bw, C, Dw = _parts(sys, outputs)
+    _check_stable(A)
+    f = np.linspace(0.0, f_max, n_points)
+    spectra = psd(sys, p, f, outputs)
+    return {o: float(np.sqrt(np.trapezoid(spectra[o], f))) for o in outputs}
+
+
+def simulate(sys, t, inputs: dict, method: str = "modal") -> dict:
+    """Response of ``sys`` from rest to sampled inputs held over each step (ZOH).
+
+    Parameters
+    ----------
+    t : array of shape (N,)
+        Uniformly spaced sample times (s).
+    inputs : dict
+        ``{input_name: array of shape (N,)}``; inputs not given are zero.
+    method : "modal" or "loop"
+        ``"modal"`` diagonalises the exact discretisation and runs one
+        first-order recursion per eigenvalue (fast); ``"loop"`` steps the state
+        equation directly (slow, used as a cross-check).
+
+    Returns ``{output_name: array of shape (N,)}``.
+    """
+    t = np.asarray(t, float)
+    dt = t[1] - t[0]
+    if not np.allclose(np.diff(t), dt, rtol=1e-6, atol=1e-12):
+        raise ValueError("t must be uniformly spaced")
+    unknown = set(inputs) - set(sys.input_labels)
+    if unknown:
+        raise KeyError(f"unknown inputs {sorted(unknown)}; available {sys.input_labels}")
+    A, B = np.asarray(sys.A, float), np.asarray(sys.B, float)
+    C, D = np.asarray(sys.C, float), np.asarray(sys.D, float)
+    n, m = B.shape
+    U = np.zeros((t.size, m))
+    for name, values in inputs.items():
+        values = np.asarray(values, float)
+        if values.shape != t.shape:
+            raise ValueError(f"input {name!r} has shape {values.shape}, expected {t.shape}")
+        U[:, list(sys.input_labels).index(name)] = values
+    # Exact ZOH discretisation through one matrix exponential.
+    M = np.zeros((n + m, n + m))
+    M[:n, :n], M[:n, n:] = A * dt, B * dt
+    E = sla.expm(M)
+    Ad, Bd = E[:n, :n], E[:n, n:]
+    G = U @ Bd.T                        # (N, n): forcing added at each step
+    if method == "modal":
+        lam, V = np.linalg.eig(Ad)
+        if np.linalg.cond(V) > 1e8:
+            method = "loop"
+        else:
+            Z = np.linalg.solve(V, G.T)          # (n, N) modal forcing
+            Z = np.stack([lfilter([0.0, 1.0], [1.0, -lam[k]], Z[k]) for k in range(n)])
+            X = np.real(V @ Z).T                 # (N, n)
+    if method == "loop":
+        X = np.zeros((t.size, n))
+        x = np.zeros(n)
+        for k in range(t.size - 1):
+            x = Ad @ x + G[k]
+            X[k + 1] = x
+    elif method != "modal":
+        raise ValueError(f"method must be 'modal' or 'loop', got {method!r}")
+    Y = X @ C.T + U @ D.T
+    return {name: Y[:, k] for k, name in enumerate(sys.output_labels)}
+
+
+def rms_time(sys, p: VehicleParams, outputs=None, duration: float = 1000.0,
+             dt: float = 1e-3, seed: int = 0, settle: float = 20.0) -> dict:
+    """RMS from a simulation on a seeded random track, (3.25).
+
+    The first ``settle`` s are discarded so that the start from rest does not
+    bias the estimate. The statistical error of the estimate falls as
+    ``1/sqrt(duration)``; 1000 s gives about 1 % on the body modes.
+    """
+    outputs, A, *_ = _parts(sys, outputs)
+    _check_stable(A)
+    t, wf, wr, _ = random_track(p, duration + settle, dt, seed)
+    y = simulate(sys, t, {"w_front": wf, "w_rear": wr})
+    keep = t >= settle
+    return {o: float(np.sqrt(np.mean(y[o][keep] ** 2))) for o in outputs}
+
+
+def pulse_response(sys, p: VehicleParams, duration: float = 5.0, dt: float = 1e-3,
+                   width: float = 0.3) -> dict:
+    """Response to the 0.3 s unit velocity pulse of Fig 4.3 at both wheelsets.
+
+    Returns ``{"t": t, "w_front": ..., "w_rear": ..., <outputs>: ...}``.
+    """
+    t = np.arange(int(round(duration / dt)) + 1) * dt
+    wf, wr = pulse_input(p, t, width)
+    out = simulate(sys, t, {"w_front": wf, "w_rear": wr})
+    return {"t": t, "w_front": wf, "w_rear": wr, **out}
+
+
+def to_display(values: dict) -> dict:
+    """Convert SI RMS values for display: accelerations to %g, deflections to
+    mm, forces to kN; other outputs are returned unchanged."""
+    shown = {}
+    for name, v in values.items():
+        if name.startswith("acc"):
+            shown[name] = 100 * v / GRAVITY
+        elif name.startswith("defl"):
+            shown[name] = 1000 * v
+        elif name.startswith(("u_", "force")):
+            shown[name] = v / 1000
+        else:
+            shown[name] = v
+    return shown

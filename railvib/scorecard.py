@@ -1,0 +1,146 @@
+"""Reproduction scorecard: every published number railvib can compute.
+
+``python -m railvib scorecard`` prints the table; ``--json`` emits a list of
+objects with keys ``table, row, column, thesis, reproduced, unit, tolerance,
+status`` (plus ``deviation``, ``allowed``, ``errata`` and ``chapter``).
+
+Tolerance classes (``tolerance``):
+  * ``specified``: every input is stated in the thesis; allowed deviation is
+    2 % of the thesis value or one unit of its last printed digit, whichever is
+    larger;
+  * ``calibrated``: depends on a value chosen by a documented calibration;
+    allowed deviation 10 %;
+  * ``erratum``: the thesis contradicts itself; the errata page explains it.
+
+Status: ``ok`` (within the allowed deviation), ``miss`` (outside it) or
+``erratum`` (an erratum entry; judged on the errata page, not by a tolerance).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+from functools import lru_cache
+
+import numpy as np
+
+from . import assess, model
+from .params import VehicleParams, thesis_defaults
+from .thesis_data import PUBLISHED, Published
+
+__all__ = ["evaluate", "entries", "allowed_deviation", "format_table"]
+
+
+def allowed_deviation(entry: Published) -> float:
+    """Largest deviation accepted for ``entry`` under its tolerance class."""
+    if entry.tolerance == "specified":
+        return max(0.02 * abs(entry.thesis), 10.0 ** (-entry.decimals))
+    if entry.tolerance == "calibrated":
+        return 0.10 * abs(entry.thesis)
+    return float("nan")
+
+
+class _Quantities:
+    """Computes (and caches) the quantities named in thesis_data."""
+
+    def __init__(self, p: VehicleParams):
+        self.p = p
+
+    @lru_cache(maxsize=None)
+    def _vehicle(self, flexible: bool):
+        return model.vehicle(self.p, flexible=flexible, n_modes=2)
+
+    @lru_cache(maxsize=None)
+    def _passive_rms(self, flexible: bool):
+        return assess.to_display(assess.rms(self._vehicle(flexible), self.p))
+
+    @lru_cache(maxsize=None)
+    def _modes(self):
+        return {m["mode"]: m for m in model.modes(self._vehicle(True), self.p)}
+
+    def __call__(self, quantity: tuple) -> float:
+        kind, *args = quantity
+        if kind == "passive_rms":
+            flexible, output = args
+            return self._passive_rms(flexible)[output]
+        if kind == "mode":
+            key, what = args
+            m = self._modes()[key]
+            return {"real": m["eigenvalue"].real, "imag": m["eigenvalue"].imag,
+                    "damping": m["damping"], "frequency": m["frequency"]}[what]
+        if kind == "delay":
+            return self.p.delay
+        raise KeyError(f"unknown quantity {quantity!r}")
+
+
+def evaluate(entry: Published, reproduced: float) -> dict:
+    """One scorecard row for ``entry`` given the reproduced value."""
+    deviation = reproduced - entry.thesis
+    allowed = allowed_deviation(entry)
+    if entry.tolerance == "erratum":
+        status = "erratum"
+    else:
+        status = "ok" if abs(deviation) <= allowed else "miss"
+    return {"chapter": entry.chapter, "table": entry.table, "row": entry.row,
+            "column": entry.column, "thesis": entry.thesis,
+            "reproduced": float(reproduced), "unit": entry.unit,
+            "deviation": float(deviation),
+            "relative": float(deviation / entry.thesis) if entry.thesis else float("nan"),
+            "allowed": allowed, "tolerance": entry.tolerance, "status": status,
+            "errata": entry.errata}
+
+
+def entries(p: VehicleParams | None = None, chapters=None) -> list[dict]:
+    """All scorecard rows that railvib can compute, for parameters ``p``.
+
+    ``p`` defaults to the thesis parameters (the scorecard only means something
+    there). ``chapters`` restricts the rows to those chapters.
+    """
+    p = thesis_defaults() if p is None else p
+    compute = _Quantities(p)
+    rows = []
+    for entry in PUBLISHED:
+        if chapters is not None and entry.chapter not in chapters:
+            continue
+        rows.append(evaluate(entry, compute(entry.quantity)))
+    return rows
+
+
+def _fmt(value: float) -> str:
+    if value == 0 or 1e-3 <= abs(value) < 1e5:
+        return f"{value:.4g}"
+    return f"{value:.3e}"
+
+
+def format_table(rows: list[dict]) -> str:
+    """Plain-text table of scorecard rows, with a summary line."""
+    head = ["table", "row", "column", "thesis", "reproduced", "unit", "dev %",
+            "tolerance", "status"]
+    body = [[r["table"], r["row"], r["column"], _fmt(r["thesis"]),
+             _fmt(r["reproduced"]), r["unit"], f"{100 * r['relative']:+.1f}",
+             r["tolerance"], r["status"] + (f" ({r['errata']})" if r["errata"] else "")]
+            for r in rows]
+    widths = [max(len(str(x)) for x in col) for col in zip(head, *body)]
+    line = lambda cells: "  ".join(str(c).ljust(w) for c, w in zip(cells, widths))
+    out = [line(head), line(["-" * w for w in widths])] + [line(b) for b in body]
+    counts = {s: sum(r["status"] == s for r in rows) for s in ("ok", "miss", "erratum")}
+    out.append("")
+    out.append(f"{len(rows)} entries: {counts['ok']} ok, {counts['miss']} miss, "
+               f"{counts['erratum']} erratum")
+    return "\n".join(out)
+
+
+def main(argv=None) -> int:
+    import argparse
+    parser = argparse.ArgumentParser(prog="python -m railvib scorecard",
+                                     description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true", help="emit JSON")
+    parser.add_argument("--chapter", type=int, action="append",
+                        help="only this chapter (repeatable)")
+    args = parser.parse_args(argv)
+    rows = entries(chapters=args.chapter)
+    if args.json:
+        print(json.dumps(rows, indent=1))
+    else:
+        print(format_table(rows))
+    return 0
