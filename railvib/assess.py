@@ -195,6 +195,41 @@ def rms_frequency(sys, p: VehicleParams, outputs=None, f_max: float = 200.0,
     return {o: float(np.sqrt(np.trapezoid(spectra[o], f))) for o in outputs}
 
 
+class _ModalStepper:
+    """Exact ZOH discretisation of ``sys`` run as one first-order recursion per
+    eigenvalue of the discrete state matrix; keeps its state between calls so
+    that long records can be processed in chunks."""
+
+    def __init__(self, sys, dt: float):
+        A, B = np.asarray(sys.A, float), np.asarray(sys.B, float)
+        self.C, self.D = np.asarray(sys.C, float), np.asarray(sys.D, float)
+        n, m = B.shape
+        M = np.zeros((n + m, n + m))
+        M[:n, :n], M[:n, n:] = A * dt, B * dt
+        E = sla.expm(M)
+        self.Ad, self.Bd = E[:n, :n], E[:n, n:]
+        self.lam, self.V = np.linalg.eig(self.Ad)
+        self.ok = bool(n) and np.linalg.cond(self.V) < 1e8
+        if self.ok:
+            self.VinvBd = np.linalg.solve(self.V, self.Bd)
+            self.CV = self.C @ self.V
+            self.z = np.zeros(n, complex)      # modal state at the next sample
+
+    def step(self, U: np.ndarray) -> np.ndarray:
+        """Outputs for the input samples ``U`` (N, m); returns (N, p)."""
+        G = self.VinvBd @ U.T                  # (n, N)
+        Z = np.empty(G.shape, complex)
+        for k in range(G.shape[0]):
+            # z[j] = a z[j-1] + g[j-1] with z[0] the carried state; lfilter's
+            # r[j] = a r[j-1] + g[j] started from a z[0] gives r[j] = z[j+1].
+            a = self.lam[k]
+            r, _ = lfilter([1.0], [1.0, -a], G[k], zi=np.array([a * self.z[k]]))
+            Z[k, 0] = self.z[k]
+            Z[k, 1:] = r[:-1]
+            self.z[k] = r[-1]
+        return np.real(self.CV @ Z).T + U @ self.D.T
+
+
 def simulate(sys, t, inputs: dict, method: str = "modal") -> dict:
     """Response of ``sys`` from rest to sampled inputs held over each step (ZOH).
 
@@ -211,62 +246,70 @@ def simulate(sys, t, inputs: dict, method: str = "modal") -> dict:
 
     Returns ``{output_name: array of shape (N,)}``.
     """
+    if method not in ("modal", "loop"):
+        raise ValueError(f"method must be 'modal' or 'loop', got {method!r}")
     t = np.asarray(t, float)
     dt = t[1] - t[0]
     if not np.allclose(np.diff(t), dt, rtol=1e-6, atol=1e-12):
         raise ValueError("t must be uniformly spaced")
-    unknown = set(inputs) - set(sys.input_labels)
-    if unknown:
-        raise KeyError(f"unknown inputs {sorted(unknown)}; available {sys.input_labels}")
-    A, B = np.asarray(sys.A, float), np.asarray(sys.B, float)
-    C, D = np.asarray(sys.C, float), np.asarray(sys.D, float)
-    n, m = B.shape
-    U = np.zeros((t.size, m))
-    for name, values in inputs.items():
-        values = np.asarray(values, float)
-        if values.shape != t.shape:
-            raise ValueError(f"input {name!r} has shape {values.shape}, expected {t.shape}")
-        U[:, list(sys.input_labels).index(name)] = values
-    # Exact ZOH discretisation through one matrix exponential.
-    M = np.zeros((n + m, n + m))
-    M[:n, :n], M[:n, n:] = A * dt, B * dt
-    E = sla.expm(M)
-    Ad, Bd = E[:n, :n], E[:n, n:]
-    G = U @ Bd.T                        # (N, n): forcing added at each step
-    if method == "modal":
-        lam, V = np.linalg.eig(Ad)
-        if np.linalg.cond(V) > 1e8:
-            method = "loop"
-        else:
-            Z = np.linalg.solve(V, G.T)          # (n, N) modal forcing
-            Z = np.stack([lfilter([0.0, 1.0], [1.0, -lam[k]], Z[k]) for k in range(n)])
-            X = np.real(V @ Z).T                 # (N, n)
-    if method == "loop":
+    U = _input_matrix(sys, t.size, inputs)
+    stepper = _ModalStepper(sys, dt)
+    if method == "modal" and stepper.ok:
+        Y = stepper.step(U)
+    else:
+        n = stepper.Ad.shape[0]
         X = np.zeros((t.size, n))
         x = np.zeros(n)
+        G = U @ stepper.Bd.T
         for k in range(t.size - 1):
-            x = Ad @ x + G[k]
+            x = stepper.Ad @ x + G[k]
             X[k + 1] = x
-    elif method != "modal":
-        raise ValueError(f"method must be 'modal' or 'loop', got {method!r}")
-    Y = X @ C.T + U @ D.T
+        Y = X @ stepper.C.T + U @ stepper.D.T
     return {name: Y[:, k] for k, name in enumerate(sys.output_labels)}
 
 
+def _input_matrix(sys, n_samples, inputs):
+    unknown = set(inputs) - set(sys.input_labels)
+    if unknown:
+        raise KeyError(f"unknown inputs {sorted(unknown)}; available {sys.input_labels}")
+    U = np.zeros((n_samples, len(sys.input_labels)))
+    for name, values in inputs.items():
+        values = np.asarray(values, float)
+        if values.shape != (n_samples,):
+            raise ValueError(f"input {name!r} has shape {values.shape}, "
+                             f"expected ({n_samples},)")
+        U[:, list(sys.input_labels).index(name)] = values
+    return U
+
+
 def rms_time(sys, p: VehicleParams, outputs=None, duration: float = 1000.0,
-             dt: float = 1e-3, seed: int = 0, settle: float = 20.0) -> dict:
+             dt: float = 1e-3, seed: int = 0, settle: float = 20.0,
+             chunk: int = 500_000) -> dict:
     """RMS from a simulation on a seeded random track, (3.25).
 
     The first ``settle`` s are discarded so that the start from rest does not
-    bias the estimate. The statistical error of the estimate falls as
-    ``1/sqrt(duration)``; 1000 s gives about 1 % on the body modes.
+    bias the estimate. The record is processed in chunks of ``chunk`` samples,
+    so long runs need little memory. The statistical error falls as
+    ``1/sqrt(duration)``: about 2 % on the suspension deflections at 1000 s,
+    0.6 % at 10 000 s.
     """
     outputs, A, *_ = _parts(sys, outputs)
     _check_stable(A)
+    out = _index(sys.output_labels, outputs, "outputs")
     t, wf, wr, _ = random_track(p, duration + settle, dt, seed)
-    y = simulate(sys, t, {"w_front": wf, "w_rear": wr})
-    keep = t >= settle
-    return {o: float(np.sqrt(np.mean(y[o][keep] ** 2))) for o in outputs}
+    stepper = _ModalStepper(sys, dt)
+    if not stepper.ok:
+        raise ValueError("time-domain RMS needs a diagonalisable discrete model")
+    first = int(round(settle / dt))
+    sums = np.zeros(len(out))
+    for start in range(0, t.size, chunk):
+        stop = min(start + chunk, t.size)
+        y = stepper.step(_input_matrix(sys, stop - start, {
+            "w_front": wf[start:stop], "w_rear": wr[start:stop]}))[:, out]
+        keep = slice(max(first - start, 0), None)
+        sums += np.sum(y[keep] ** 2, axis=0)
+    count = t.size - first
+    return {o: float(np.sqrt(s / count)) for o, s in zip(outputs, sums)}
 
 
 def pulse_response(sys, p: VehicleParams, duration: float = 5.0, dt: float = 1e-3,

@@ -52,7 +52,7 @@ for row, key, re_, im_, zeta, freq, dec in _MODES:
             ("Damping", zeta, "-", dec[2], "damping"),
             ("Freq.(Hz)", freq, "Hz", dec[3], "frequency")):
         # The bounce eigenvalue alone disagrees with the RMS tables (errata E5).
-        off = bounce and what in ("real", "imag", "damping")
+        off = bounce and what in ("real", "imag")
         PUBLISHED.append(Published(
             _EIG, row, column, value, unit, d, ("mode", key, what),
             tolerance="erratum" if off else "specified",

@@ -1,0 +1,43 @@
+from dataclasses import replace
+
+import pytest
+
+from railvib.params import VehicleParams, thesis_defaults, describe
+
+
+def test_defaults_carry_appendix_a(p):
+    assert p.body_mass == 38000.0
+    assert p.secondary_stiffness == 1.016e6
+    assert p.speed == pytest.approx(55.0)            # 198 km/h
+    assert p.track_roughness == 2.5e-7
+    # Two axles lumped per bogie wheelset.
+    assert p.primary_stiffness == pytest.approx(2 * 4.935e6)
+    # Geometry: body centre at 13.5 m, bogies 19 m apart.
+    assert (p.front_position, p.centre_position, p.rear_position) == (4.0, 13.5, 23.0)
+    assert p.delay == pytest.approx(19 / 55)
+
+
+def test_replace_gives_a_checked_variant(p):
+    q = replace(p, speed=30.0)
+    assert q.speed == 30.0 and p.speed == pytest.approx(55.0)
+    assert q.delay == pytest.approx(19 / 30)
+
+
+@pytest.mark.parametrize("field, value", [
+    ("body_mass", -1.0), ("bogie_mass", 0.0), ("secondary_stiffness", -5.0),
+    ("speed", 0.0), ("track_roughness", -1e-7), ("reservoir_damping", float("nan")),
+    ("secondary_area_stiffness", -1.0), ("bending_damping", 1.5),
+    ("axles_per_bogie", 0)])
+def test_invalid_values_raise_naming_the_field(field, value):
+    with pytest.raises(ValueError, match=field):
+        VehicleParams(**{field: value})
+
+
+def test_bogie_spacing_longer_than_body_raises():
+    with pytest.raises(ValueError, match="bogie_spacing"):
+        replace(thesis_defaults(), bogie_spacing=30.0)
+
+
+def test_every_field_documents_unit_and_source(p):
+    rows = describe(p)
+    assert rows and all(r["unit"] and r["source"] for r in rows)
