@@ -66,7 +66,8 @@ def bending_states(n_modes: int) -> list[str]:
     return names
 
 
-def vehicle(p: VehicleParams, flexible: bool = True, n_modes: int = 2) -> control.StateSpace:
+def vehicle(p: VehicleParams, flexible: bool = True, n_modes: int = 2,
+            actuators=(), sensors=(), piezo=None) -> control.StateSpace:
     """State-space model of the passive vehicle with actuator-force inputs.
 
     Parameters
@@ -78,6 +79,18 @@ def vehicle(p: VehicleParams, flexible: bool = True, n_modes: int = 2) -> contro
         otherwise the rigid model of section 4.2 (10 states).
     n_modes : int
         Number of free-free bending modes kept when ``flexible`` (>= 1).
+    actuators : sequence of float
+        Centre positions x (m, from the front end) of piezo stack actuators;
+        each adds an input ``V_<i>`` (V) acting on the bending modes through
+        ``(K_a / M_v) Psi_r(x)`` (4.56).
+    sensors : sequence of float
+        Centre positions of piezo patch sensors; each adds an output ``s_<j>``
+        (V) equal to ``(K_s / C_p) sum_r Psi_r(x) q_r`` (5.21).
+    piezo : object
+        Piezo constants, needed when ``actuators`` or ``sensors`` are given:
+        attributes ``moment_constant`` (K_a, N m/V), ``actuator_length`` (m),
+        ``sensor_constant`` (K_s / C_p, V) and ``sensor_length`` (m), as
+        :func:`railvib.piezo.piezo_defaults` provides.
 
     Returns
     -------
@@ -85,8 +98,10 @@ def vehicle(p: VehicleParams, flexible: bool = True, n_modes: int = 2) -> contro
         Inputs ``u_L, u_R`` (N), ``w_front, w_rear`` (m/s); outputs ``acc_L,
         acc_C, acc_R`` (body vertical acceleration above the front bogie, at
         the centre and above the rear bogie, m/s^2) and ``defl_L, defl_R``
-        (secondary suspension deflections, m). The accelerations have direct
-        feedthrough from the actuator forces, none from the track.
+        (secondary suspension deflections, m), then ``V_1..V_m`` inputs and
+        ``s_1..s_k`` outputs when piezo elements are given. The accelerations
+        have direct feedthrough from the actuator forces (and voltages), none
+        from the track.
 
     >>> from railvib.params import thesis_defaults
     >>> g = vehicle(thesis_defaults())
@@ -98,6 +113,15 @@ def vehicle(p: VehicleParams, flexible: bool = True, n_modes: int = 2) -> contro
     if flexible and not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
         raise ValueError(f"n_modes must be an integer >= 1, got {n_modes!r}")
     nm = int(n_modes) if flexible else 0
+    actuators = [float(x) for x in actuators]
+    sensors = [float(x) for x in sensors]
+    if (actuators or sensors) and not flexible:
+        raise ValueError("piezo actuators and sensors act on the bending modes "
+                         "only: use flexible=True")
+    if (actuators or sensors) and piezo is None:
+        raise ValueError("piezo constants are required with actuators or sensors "
+                         "(pass piezo=railvib.piezo.piezo_defaults())")
+    n_act = len(actuators)
     n = 10 + 2 * nm
     idx = {name: i for i, name in enumerate(RIGID_STATES + bending_states(nm))}
 
@@ -130,7 +154,7 @@ def vehicle(p: VehicleParams, flexible: bool = True, n_modes: int = 2) -> contro
     force_R = -(Ks + Ka) * defl_R + Ks * unit("reservoir_R")
 
     A = np.zeros((n, n))
-    B = np.zeros((n, 4))   # columns: u_L, u_R, w_front, w_rear
+    B = np.zeros((n, 4 + n_act))   # columns: u_L, u_R, w_front, w_rear, V_1..
     # Body bounce and pitch (front end up positive).
     A[idx["body_vel"]] = (force_L + force_R) / Mv
     B[idx["body_vel"], :2] = [1 / Mv, 1 / Mv]
@@ -162,11 +186,14 @@ def vehicle(p: VehicleParams, flexible: bool = True, n_modes: int = 2) -> contro
         A[rate, rate] -= 2 * p.bending_damping * omega[r]
         A[rate, disp] -= omega[r] ** 2
         B[rate, :2] = [phi_L[r] / Mv, phi_R[r] / Mv]
+        for i, x in enumerate(actuators):
+            B[rate, 4 + i] = piezo.moment_constant * beam.psi(
+                r + 1, x, piezo.actuator_length, p.body_length) / Mv
         A[disp, rate] = 1.0
 
     # Outputs: accelerations are rows of A/B combined by position.
-    C = np.zeros((5, n))
-    D = np.zeros((5, 4))
+    C = np.zeros((5 + len(sensors), n))
+    D = np.zeros((5 + len(sensors), 4 + n_act))
     for k, (lever, shapes) in enumerate(((Lc, phi_L), (0.0, phi_C), (-Lc, phi_R))):
         C[k] = A[idx["body_vel"]] + lever * A[idx["pitch_rate"]]
         D[k] = B[idx["body_vel"]] + lever * B[idx["pitch_rate"]]
@@ -175,8 +202,14 @@ def vehicle(p: VehicleParams, flexible: bool = True, n_modes: int = 2) -> contro
             D[k] += shapes[r] * B[idx[f"q{r + 1}_rate"]]
     C[3] = defl_L
     C[4] = defl_R
+    for j, x in enumerate(sensors):
+        for r in range(nm):
+            C[5 + j, idx[f"q{r + 1}"]] = piezo.sensor_constant * beam.psi(
+                r + 1, x, piezo.sensor_length, p.body_length)
 
-    return control.ss(A, B, C, D, inputs=INPUTS, outputs=OUTPUTS,
+    inputs = INPUTS + [f"V_{i + 1}" for i in range(n_act)]
+    outputs = OUTPUTS + [f"s_{j + 1}" for j in range(len(sensors))]
+    return control.ss(A, B, C, D, inputs=inputs, outputs=outputs,
                       states=RIGID_STATES + bending_states(nm),
                       name="vehicle_flexible" if flexible else "vehicle_rigid")
 

@@ -19,7 +19,6 @@ Status: ``ok`` (within the allowed deviation), ``miss`` (outside it) or
 from __future__ import annotations
 
 import json
-from dataclasses import replace
 from functools import lru_cache
 
 import numpy as np
@@ -40,37 +39,40 @@ def allowed_deviation(entry: Published) -> float:
     return float("nan")
 
 
-class _Quantities:
-    """Computes (and caches) the quantities named in thesis_data."""
+@lru_cache(maxsize=None)
+def _vehicle(p: VehicleParams, flexible: bool):
+    return model.vehicle(p, flexible=flexible, n_modes=2)
 
-    def __init__(self, p: VehicleParams):
-        self.p = p
 
-    @lru_cache(maxsize=None)
-    def _vehicle(self, flexible: bool):
-        return model.vehicle(self.p, flexible=flexible, n_modes=2)
+@lru_cache(maxsize=None)
+def _passive_rms(p: VehicleParams, flexible: bool):
+    return assess.to_display(assess.rms(_vehicle(p, flexible), p))
 
-    @lru_cache(maxsize=None)
-    def _passive_rms(self, flexible: bool):
-        return assess.to_display(assess.rms(self._vehicle(flexible), self.p))
 
-    @lru_cache(maxsize=None)
-    def _modes(self):
-        return {m["mode"]: m for m in model.modes(self._vehicle(True), self.p)}
+@lru_cache(maxsize=None)
+def _modes(p: VehicleParams):
+    return {m["mode"]: m for m in model.modes(_vehicle(p, True), p)}
 
-    def __call__(self, quantity: tuple) -> float:
-        kind, *args = quantity
-        if kind == "passive_rms":
-            flexible, output = args
-            return self._passive_rms(flexible)[output]
-        if kind == "mode":
-            key, what = args
-            m = self._modes()[key]
-            return {"real": m["eigenvalue"].real, "imag": m["eigenvalue"].imag,
-                    "damping": m["damping"], "frequency": m["frequency"]}[what]
-        if kind == "delay":
-            return self.p.delay
-        raise KeyError(f"unknown quantity {quantity!r}")
+
+def compute_passive(p: VehicleParams, quantity: tuple) -> float:
+    """Quantities of the passive vehicle (chapters 3-4 and Table 6.1's passive rows)."""
+    kind, *args = quantity
+    if kind == "passive_rms":
+        flexible, output = args
+        return _passive_rms(p, flexible)[output]
+    if kind == "mode":
+        key, what = args
+        m = _modes(p)[key]
+        return {"real": m["eigenvalue"].real, "imag": m["eigenvalue"].imag,
+                "damping": m["damping"], "frequency": m["frequency"]}[what]
+    if kind == "delay":
+        return p.delay
+    raise KeyError(f"unknown quantity {quantity!r}")
+
+
+#: (published entries, function computing their quantities) for each part of
+#: the thesis that railvib covers. A chapter module adds its own pair here.
+SOURCES = [(PUBLISHED, compute_passive)]
 
 
 def evaluate(entry: Published, reproduced: float) -> dict:
@@ -97,12 +99,12 @@ def entries(p: VehicleParams | None = None, chapters=None) -> list[dict]:
     there). ``chapters`` restricts the rows to those chapters.
     """
     p = thesis_defaults() if p is None else p
-    compute = _Quantities(p)
     rows = []
-    for entry in PUBLISHED:
-        if chapters is not None and entry.chapter not in chapters:
-            continue
-        rows.append(evaluate(entry, compute(entry.quantity)))
+    for published, compute in SOURCES:
+        for entry in published:
+            if chapters is not None and entry.chapter not in chapters:
+                continue
+            rows.append(evaluate(entry, compute(p, entry.quantity)))
     return rows
 
 

@@ -125,3 +125,26 @@ def test_bad_arguments_raise(p):
         vehicle(p, n_modes=0)
     with pytest.raises(TypeError):
         vehicle({"body_mass": 1.0})
+
+
+def test_piezo_inputs_and_outputs_act_on_bending_only(p):
+    from types import SimpleNamespace
+    from railvib import beam
+    piezo = SimpleNamespace(moment_constant=50.0, actuator_length=0.194,
+                            sensor_constant=2.0, sensor_length=0.02)
+    g = vehicle(p, actuators=[13.5, 7.84], sensors=[13.5], piezo=piezo)
+    assert g.input_labels[-2:] == ["V_1", "V_2"] and g.output_labels[-1] == "s_1"
+    V1 = g.input_labels.index("V_1")
+    rows = {name: g.state_labels.index(name) for name in ("q1_rate", "q2_rate", "body_vel")}
+    # (4.56): K_a Psi_r / M_v on the modal accelerations, nothing on rigid motion.
+    assert g.B[rows["q1_rate"], V1] == pytest.approx(
+        50.0 * beam.psi(1, 13.5, 0.194, 27.0) / p.body_mass, rel=1e-12)
+    assert abs(g.B[rows["q2_rate"], V1]) < 1e-15        # node of mode 2
+    assert g.B[rows["body_vel"], V1] == 0.0
+    # (5.21): the sensor sees the modal displacements only.
+    s1 = g.C[g.output_labels.index("s_1")]
+    assert set(np.flatnonzero(s1)) == {g.state_labels.index("q1")}
+    with pytest.raises(ValueError):
+        vehicle(p, flexible=False, actuators=[13.5], piezo=piezo)
+    with pytest.raises(ValueError):
+        vehicle(p, actuators=[13.5])

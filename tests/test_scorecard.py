@@ -42,7 +42,7 @@ def test_cli_json_has_the_documented_keys():
     out = subprocess.run([sys.executable, "-m", "railvib", "scorecard", "--json"],
                          capture_output=True, text=True, check=True).stdout
     rows = json.loads(out)
-    assert len(rows) == len(PUBLISHED)
+    assert len(rows) == sum(len(pub) for pub, _ in scorecard.SOURCES)
     keys = {"table", "row", "column", "thesis", "reproduced", "unit", "tolerance", "status"}
     assert all(keys <= set(r) for r in rows)
     assert all(r["tolerance"] in ("specified", "calibrated", "erratum") for r in rows)
