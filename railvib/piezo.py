@@ -1,0 +1,257 @@
+"""Piezoelectric stack actuators and patch sensors (thesis section 5.2).
+
+Actuator (5.15)-(5.19)
+----------------------
+A stack of thin disks poled along its axis ("3") is clamped between two
+brackets on the car body at a height ``d_p`` above the body's neutral axis.
+With the strain blocked, the stress-charge form (5.15) leaves the
+piezoelectric stress ``e33 E3``, where ``E3 = V / h_St`` is the field across
+one disk (5.16) and ``e33 = d33 / s33^E`` (the one-dimensional form of
+``e = d (s^E)^-1``, section 2.2.1). Over the stack's cross-section ``A_p`` this
+is the blocked force ``F_p = A_p e33 V / h_St`` (5.17), and about the neutral
+axis the moment ``M_p = F_p d_p`` (5.18). All stacks of one mounting position
+share the voltage (20 in parallel, sections 7.3 and 8.1), so
+
+    K_a = n_stacks * A_p * e33 * d_p / h_St          [N m / V]   (5.19)
+
+is the moment per volt of one mounting position: the ``K_a`` of (4.25),
+(4.35) and (5.37).
+
+Sensor (5.20)-(5.21)
+--------------------
+A patch of length ``L_s``, width ``w_p`` and thickness ``t_p`` bonded at a
+distance ``z_s`` from the neutral axis (to its mid-plane) is strained along
+the beam by ``S1(x) = -z_s v''(x)``. Under a one-dimensional stress state its
+electric displacement is ``D3 = e31 S1`` with ``e31 = d31 E_p``. The charge on
+the short-circuited electrodes is the integral over the electrode area:
+
+    Q = w_p e31 int_{x1}^{x2} S1 dx = -e31 w_p z_s [v'(x2) - v'(x1)],
+
+and with ``v = sum_r phi_r q_r`` the bracket is ``sum_r Psi_r q_r`` (5.22).
+Hence ``K_s = -e31 w_p z_s`` (C per unit Psi q), and (5.20) gives the voltage
+``v_p = (K_s / C_p) sum_r Psi_r q_r`` of (5.21) (Halim and Moheimani's patch
+model). Table B.3 gives ``g31`` and ``C_p`` but not ``d31``: the permittivity
+follows from the capacitance, ``eps33^T = C_p t_p / (L_s w_p)``, and
+``d31 = g31 eps33^T``. Substituting, the capacitance cancels:
+
+    K_s / C_p = -g31 E_p t_p z_s / L_s                [V]
+
+which is the open-circuit voltage ``-g31 t_p T1`` of the patch under its mean
+stress ``T1 = E_p S1_mean`` with ``S1_mean = -z_s Psi q / L_s``: the two
+routes agree. (Table B.3's coupling factor gives a different ``d31``:
+``k31^2 = d31 g31 / s11^E`` yields ``d31 = k31^2 / (g31 E_p)``, 4.0 times
+smaller. The table is not self-consistent; this module keeps ``g31`` and
+``C_p``, the two quantities (5.20)-(5.21) use, and exposes the other value
+as :attr:`PiezoParams.d31_from_coupling` for reference.)
+
+Calibrated quantities
+---------------------
+The thesis prints neither ``d_p`` nor the sensor's distance ``z_s`` from the
+neutral axis. Table 5.1 fixes only the product ``K_a K_s / C_p`` (see
+:mod:`railvib.placement`, :func:`~railvib.placement.calibrate`): fitted to
+its config-2 H-infinity entry it is :data:`TABLE_5_1_GAIN_PRODUCT`
+(7.20e5 N m). The lever arm is *chosen* as ``d_p = 1.0 m`` (about half the
+height of a car body, stacks on the underframe), and ``z_s`` is then set so
+that the product is reproduced: ``z_s = 4.0e-5 m``. That value is **not
+physically plausible** (it is less than the patch's own half-thickness,
+0.125 mm; a patch on the body's skin would sit about 1 m from the neutral
+axis, giving a sensor constant ~25 000 times larger). No plausible pair
+(``d_p``, ``z_s``) reproduces Table 5.1's absolute level; see the report in
+:mod:`railvib.placement`. The actuator side is kept physical because its
+scale meets the 1000 V limit of the stacks (section 7.3), whereas a sensor
+gain only rescales a measurement.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+__all__ = ["PiezoParams", "piezo_defaults", "TABLE_5_1_GAIN_PRODUCT",
+           "CALIBRATED_FIELDS"]
+
+#: Product K_a * (K_s / C_p) (N m) that reproduces Table 5.1, fitted to its
+#: config-2 H-infinity entry for the first mode (3.29e-5) by
+#: :func:`railvib.placement.calibrate` with the thesis vehicle (M_v =
+#: 38 000 kg, 8.45 Hz, 5 % damping). CALIBRATED.
+TABLE_5_1_GAIN_PRODUCT = 7.2014e5
+
+#: Fields whose defaults are not printed in the thesis.
+CALIBRATED_FIELDS = ("lever_arm", "sensor_offset")
+
+
+def _m(source: str, unit: str, calibrated: bool = False) -> dict:
+    return {"source": source, "unit": unit, "calibrated": calibrated}
+
+
+@dataclass(frozen=True)
+class PiezoParams:
+    """Piezo stack actuator (Table B.2) and patch sensor (Table B.3) data, SI.
+
+    Two fields are CALIBRATED (``metadata["calibrated"]`` is True):
+    ``lever_arm`` (d_p, chosen) and ``sensor_offset`` (z_s, fitted to Table
+    5.1 given d_p). Use :func:`dataclasses.replace` for variants; the
+    constructor raises :class:`ValueError` naming the offending field.
+    """
+
+    # --- stack actuator, Table B.2 (PIEZOMECHANIK Pst1000/35/200VS45) ---
+    stack_length: float = field(
+        default=0.194, metadata=_m("Table B.2, L_px; L_p of Fig. 5.11", "m"))
+    disk_thickness: float = field(
+        default=5e-4, metadata=_m("Table B.2, thickness of one disk h_St", "m"))
+    disk_diameter: float = field(
+        default=0.045, metadata=_m("Table B.2, diameter of disk", "m"))
+    d33: float = field(
+        default=6.80e-10, metadata=_m("Table B.2, piezoelectric constant d33", "m/V"))
+    s33E: float = field(
+        default=23e-12, metadata=_m("Table B.2, compliance s33^E", "m^2/N"))
+    stack_max_force: float = field(
+        default=50000.0, metadata=_m("Table B.2, maximum force", "N"))
+    stacks_per_position: int = field(
+        default=20, metadata=_m("sections 7.3 and 8.1: twenty stacks in "
+                                "parallel per mounting position", "-"))
+    max_voltage: float = field(
+        default=1000.0, metadata=_m("section 7.3, voltage range 1000 V "
+                                    "(the Pst1000 rating)", "V"))
+    # --- patch sensor, Table B.3 ---
+    patch_length: float = field(
+        default=0.02, metadata=_m("Table B.3, length L_s", "m"))
+    patch_thickness: float = field(
+        default=2.5e-4, metadata=_m("Table B.3, thickness t_p", "m"))
+    patch_width: float = field(
+        default=0.025, metadata=_m("Table B.3, width w_p", "m"))
+    patch_modulus: float = field(
+        default=6.70e10, metadata=_m("Table B.3, Young's modulus E_p", "N/m^2"))
+    patch_capacitance: float = field(
+        default=1.05e-7, metadata=_m("Table B.3, capacitance C_p", "F"))
+    k31: float = field(
+        default=0.34, metadata=_m("Table B.3, coupling factor k31", "-"))
+    g31: float = field(
+        default=-1.15e-2, metadata=_m("Table B.3, voltage constant g31", "V m/N"))
+    # --- not in the thesis: CALIBRATED ---
+    lever_arm: float = field(
+        default=1.0, metadata=_m(
+            "CALIBRATED (chosen): d_p of (5.18), neutral axis to stack centre; "
+            "about half a car body's height. Table 5.1 fixes only d_p * z_s", "m",
+            calibrated=True))
+    sensor_offset: float = field(
+        default=3.97538e-5, metadata=_m(
+            "CALIBRATED (fitted): z_s, neutral axis to patch mid-plane, set so "
+            "that K_a K_s/C_p = TABLE_5_1_GAIN_PRODUCT with d_p = 1 m; not "
+            "physically plausible (see module docstring)", "m", calibrated=True))
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f"PiezoParams.{f.name} must be a real number, got {value!r}")
+            if not math.isfinite(value):
+                raise ValueError(f"PiezoParams.{f.name} must be finite, got {value!r}")
+            if f.name == "g31":
+                if value >= 0:
+                    raise ValueError(f"PiezoParams.g31 must be negative (transverse "
+                                     f"constant of a poled ceramic), got {value!r}")
+            elif f.name == "k31":
+                if not 0 < value < 1:
+                    raise ValueError(f"PiezoParams.k31 must lie in (0, 1), got {value!r}")
+            elif value <= 0:
+                raise ValueError(f"PiezoParams.{f.name} must be positive, got {value!r}")
+        if not isinstance(self.stacks_per_position, int):
+            raise ValueError("PiezoParams.stacks_per_position must be an integer, "
+                             f"got {self.stacks_per_position!r}")
+        if self.disk_thickness > self.stack_length:
+            raise ValueError("PiezoParams.disk_thickness must not exceed stack_length")
+
+    # --- actuator ----------------------------------------------------------
+    @property
+    def e33(self) -> float:
+        """Piezoelectric stress constant e33 = d33 / s33^E (C/m^2)."""
+        return self.d33 / self.s33E
+
+    @property
+    def stack_area(self) -> float:
+        """Cross-section A_p of one stack, pi D^2 / 4 (m^2)."""
+        return math.pi * self.disk_diameter ** 2 / 4
+
+    @property
+    def disks_per_stack(self) -> int:
+        """Number of disks, stack length over disk thickness (-)."""
+        return round(self.stack_length / self.disk_thickness)
+
+    @property
+    def stack_force_constant(self) -> float:
+        """Blocked force of one stack per volt, A_p e33 / h_St (N/V), (5.17)."""
+        return self.stack_area * self.e33 / self.disk_thickness
+
+    @property
+    def voltage_at_max_force(self) -> float:
+        """Voltage at which one blocked stack reaches Table B.2's maximum force (V)."""
+        return self.stack_max_force / self.stack_force_constant
+
+    @property
+    def moment_constant(self) -> float:
+        """K_a of (5.19) for one mounting position (all its stacks), N m/V."""
+        return (self.stacks_per_position * self.stack_force_constant
+                * self.lever_arm)
+
+    @property
+    def actuator_length(self) -> float:
+        """Length of the actuator along the beam, L_p (m)."""
+        return self.stack_length
+
+    # --- sensor ------------------------------------------------------------
+    @property
+    def patch_permittivity(self) -> float:
+        """eps33^T implied by the capacitance, C_p t_p / (L_s w_p) (F/m)."""
+        return (self.patch_capacitance * self.patch_thickness
+                / (self.patch_length * self.patch_width))
+
+    @property
+    def d31(self) -> float:
+        """d31 = g31 eps33^T (m/V), the value this module uses."""
+        return self.g31 * self.patch_permittivity
+
+    @property
+    def d31_from_coupling(self) -> float:
+        """d31 = k31^2 / (g31 E_p) from the coupling factor (m/V); reference only."""
+        return self.k31 ** 2 / (self.g31 * self.patch_modulus)
+
+    @property
+    def e31(self) -> float:
+        """e31 = d31 E_p, one-dimensional stress state (C/m^2)."""
+        return self.d31 * self.patch_modulus
+
+    @property
+    def sensor_charge_constant(self) -> float:
+        """K_s = -e31 w_p z_s of (5.21), charge per unit Psi q (C)."""
+        return -self.e31 * self.patch_width * self.sensor_offset
+
+    @property
+    def sensor_constant(self) -> float:
+        """K_s / C_p of (5.21), volts per unit Psi q (V); equals -g31 E_p t_p z_s / L_s."""
+        return self.sensor_charge_constant / self.patch_capacitance
+
+    @property
+    def sensor_length(self) -> float:
+        """Length of the patch along the beam, L_s (m)."""
+        return self.patch_length
+
+    @property
+    def gain_product(self) -> float:
+        """K_a K_s / C_p (N m), the only combination Table 5.1 depends on."""
+        return self.moment_constant * self.sensor_constant
+
+
+def piezo_defaults(lever_arm: float | None = None) -> PiezoParams:
+    """Tables B.2/B.3 with the calibrated d_p and z_s.
+
+    With ``lever_arm`` (d_p, m) given, the sensor offset z_s is rescaled so
+    that ``K_a K_s / C_p`` still equals :data:`TABLE_5_1_GAIN_PRODUCT`: Table
+    5.1 is reproduced for any choice of d_p.
+    """
+    p = PiezoParams()
+    if lever_arm is None:
+        return p
+    q = dataclasses.replace(p, lever_arm=lever_arm)   # validates lever_arm
+    return dataclasses.replace(q, sensor_offset=p.sensor_offset * p.lever_arm / lever_arm)
