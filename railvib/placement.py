@@ -1,0 +1,623 @@
+"""Placement of piezo actuators and sensors on the car body (thesis section 5.3).
+
+Modal model (5.33)-(5.39)
+-------------------------
+Only the bending modes are kept and their coupling to the rigid body through
+the suspension is dropped. Mode r is
+
+    q_r'' + 2 zeta_r w_r q_r' + w_r^2 q_r = sum_i b_ri V_i + (phi_r(x_L) F_L + phi_r(x_R) F_R) / M_v
+    s_j = sum_r c_rj q_r
+
+with ``b_ri = K_a Psi_r(x_i; L_p) / M_v`` (5.37) and ``c_rj = (K_s / C_p)
+Psi_r(x_j; L_s)`` (5.39), Psi being the slope difference across the element
+(4.36), (5.22). Mode shapes and frequencies come from :mod:`railvib.beam`
+(normalised to ``int phi^2 dx = l`` so that the modal mass is M_v).
+
+Norms of one mode, one actuator, one sensor
+-------------------------------------------
+The transfer function of the triple (r, i, j) is ``g = b c / (s^2 + 2 zeta w s
++ w^2)`` with a *displacement* output. Its norms are known in closed form
+(``method="exact"``):
+
+    ||g||_2   = |b c| / (2 sqrt(zeta) w^(3/2))                       (exact)
+    ||g||_inf = |b c| / (2 zeta sqrt(1 - zeta^2) w^2)  (zeta < 1/sqrt 2)
+
+Gawronski's approximations are stated for his modal coordinates, in which a
+displacement output gains a factor ``1/w``: ``||g||_2 ~ |b| |c/w| / (2
+sqrt(zeta w))`` and ``||g||_inf ~ |b| |c/w| / (2 zeta w)``
+(``method="gawronski"``); the first is exact for one mode, the second is off
+by the factor ``sqrt(1 - zeta^2)``. The thesis prints them as (5.25)-(5.26)
+with ``2 sqrt(zeta) w`` (not ``2 sqrt(zeta w)``) in the H2 denominator and
+without the ``1/w``; ``method="printed"`` evaluates them literally with the raw
+b and c. With a common b, c the printed pair has the ratio ``1/sqrt(zeta)``
+(4.47) for every entry.
+
+What Table 5.1 uses
+-------------------
+Table 5.1's H-inf/H2 ratio is 32.5-32.9 for the first mode and 53.2-53.7 for
+the second, i.e. ``sqrt(w_r / zeta_r)`` (32.6 and 54.1), and the ratio between
+the two modes' entries of configuration 1 scales as ``w^(-3/2)`` for H2 and
+``w^(-1)`` for H-inf. One formula pair reproduces every entry
+(``method="table"``):
+
+    H2   = |b c| / (2 sqrt(zeta) w^(3/2))    the exact H2 norm of (5.33)-(5.39)
+    Hinf = |b c| / (2 zeta w)                (5.26) with the raw b of (5.37), c of (5.39)
+
+so the H-inf column is ``w_r`` times the exact H-inf norm of the model (it is
+the exact peak if the sensors measured the modal *velocity*). The norms of a
+mode over several elements are combined as a root-sum-square, as Gawronski's
+additive property states, not as the plain sums printed in (5.27)-(5.28):
+configuration 3 (three actuators, one sensor) gives 1.73 = sqrt(3) times
+configuration 2 in the table, and configuration 1 gives 1 + 2 (Psi(7.84) /
+Psi(13.5))^2 = 1.88 times, whereas plain sums would give 3 and 5.4.
+
+Configurations (Fig. 5.14)
+--------------------------
+See :func:`configurations`. The spacing of the three mounting positions
+around the centre in configurations 3 and 4 is not printed. It is fixed by
+the one entry that depends on it, configuration 4's second-mode H-inf norm
+(1.2e-7, which scales with the square of the spacing): the fit gives
+0.0975 m, and the rounding of "1.2" allows 0.0955-0.0996 m. The default
+``L_p / 2 = 0.097 m`` lies inside; adjacent stacks (0.194 m) would give
+4.8e-7 and a round 0.1 m would give 1.26e-7.
+
+Absolute level
+--------------
+All entries scale with ``K_a K_s / (C_p M_v)``. The thesis does not print
+d_p or the sensor's distance from the neutral axis; :func:`calibrate` fits
+the product to one entry (configuration 2, first-mode H-inf norm). See
+:mod:`railvib.piezo` for what that implies physically.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from typing import NamedTuple, Sequence
+
+import control
+import numpy as np
+from scipy import integrate, optimize
+
+from . import beam
+from .params import VehicleParams
+from .piezo import PiezoParams, piezo_defaults
+
+__all__ = [
+    "THESIS_TABLE_5_1", "THESIS_CANDIDATES", "CENTRE_SPACING",
+    "mode_parameters", "psi_curves", "modal_coefficients", "modal_model",
+    "Norms", "triple_norms", "mode_norms", "system_norms", "placement_indices",
+    "h2_norm", "hinf_norm", "index_curves", "candidate_positions",
+    "Configuration", "configurations", "table_5_1", "Calibration", "calibrate",
+    "SetScore", "search", "rank",
+]
+
+#: Table 5.1 as printed: config -> {"h2": (q1, q2), "hinf": (q1, q2)}.
+THESIS_TABLE_5_1 = {
+    1: {"h2": (1.9e-6, 3.0e-6), "hinf": (6.18e-5, 1.61e-4)},
+    2: {"h2": (1.0e-6, 7.48e-18), "hinf": (3.29e-5, 3.98e-16)},
+    3: {"h2": (1.75e-6, 1.28e-13), "hinf": (5.69e-5, 6.87e-12)},
+    4: {"h2": (3.03e-6, 2e-9), "hinf": (9.86e-5, 1.2e-7)},
+}
+
+#: Candidate positions printed in section 5.3.3 (m): mode 1, then mode 2.
+THESIS_CANDIDATES = (13.5, 7.84, 19.16)
+
+#: Default spacing of the three mounting positions around the centre in
+#: configurations 3 and 4: half the stack length (m), see module docstring.
+CENTRE_SPACING = 0.194 / 2
+
+_METHODS = ("exact", "gawronski", "printed", "table")
+
+
+# ---------------------------------------------------------------------------
+# Model
+# ---------------------------------------------------------------------------
+
+def _check_vehicle(p):
+    if not isinstance(p, VehicleParams):
+        raise TypeError("p must be a railvib.params.VehicleParams")
+
+
+def _piezo(piezo):
+    if piezo is None:
+        return piezo_defaults()
+    if not isinstance(piezo, PiezoParams):
+        raise TypeError("piezo must be a railvib.piezo.PiezoParams or None")
+    return piezo
+
+
+def _n_modes(n_modes):
+    if not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
+        raise ValueError(f"n_modes must be an integer >= 1, got {n_modes!r}")
+    return int(n_modes)
+
+
+def _positions(name, xs, length, element_length, allow_empty=False):
+    try:
+        xs = [float(x) for x in xs]
+    except TypeError:
+        raise ValueError(f"{name} must be a sequence of positions (m), got {xs!r}") from None
+    if not xs and not allow_empty:
+        raise ValueError(f"{name} must contain at least one position")
+    for x in xs:
+        if not (math.isfinite(x) and element_length / 2 <= x <= length - element_length / 2):
+            raise ValueError(
+                f"{name}: position {x!r} m puts the {element_length} m element off "
+                f"the {length} m beam")
+    return xs
+
+
+def mode_parameters(p: VehicleParams, n_modes: int = 2, damping=None):
+    """Natural frequencies (rad/s) and damping ratios of the bending modes.
+
+    Returns ``(omega, zeta)``, arrays of shape ``(n_modes,)``. ``damping``
+    overrides ``p.bending_damping``: a float for every mode or a sequence of
+    length ``n_modes``; each value must lie in (0, 1).
+    """
+    _check_vehicle(p)
+    n = _n_modes(n_modes)
+    omega = 2 * np.pi * beam.mode_frequencies(p.first_bending_frequency, n)
+    zeta = np.full(n, p.bending_damping if damping is None else np.nan)
+    if damping is not None:
+        zeta = np.broadcast_to(np.asarray(damping, dtype=float), (n,)).copy() \
+            if np.ndim(damping) == 0 or len(damping) == n else None
+        if zeta is None:
+            raise ValueError(f"damping must be a float or {n} values, got {damping!r}")
+    if not np.all((zeta > 0) & (zeta < 1)):
+        raise ValueError(f"damping ratios must lie in (0, 1), got {zeta.tolist()!r}")
+    return omega, zeta
+
+
+def psi_curves(p: VehicleParams, x, n_modes: int = 2, element_length: float = 0.194):
+    """Psi_r(x) of an element of ``element_length`` centred at ``x`` (Fig. 5.11).
+
+    Returns an array of shape ``(n_modes, len(x))`` in 1/m.
+    """
+    _check_vehicle(p)
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    return np.array([beam.psi(r, x, element_length, p.body_length)
+                     for r in range(1, _n_modes(n_modes) + 1)])
+
+
+def modal_coefficients(p: VehicleParams, piezo: PiezoParams | None, actuators,
+                       sensors, n_modes: int = 2):
+    """Modal input and output coefficients of (5.37) and (5.39).
+
+    Returns ``(b, c)``: ``b[r-1, i] = K_a Psi_r(x_i) / M_v`` (m/(s^2 V) per
+    unit modal coordinate, shape ``(n_modes, n_actuators)``) and ``c[r-1, j] =
+    (K_s/C_p) Psi_r(x_j)`` (V/m, shape ``(n_modes, n_sensors)``).
+    """
+    _check_vehicle(p)
+    piezo = _piezo(piezo)
+    n = _n_modes(n_modes)
+    acts = _positions("actuators", actuators, p.body_length, piezo.actuator_length, True)
+    sens = _positions("sensors", sensors, p.body_length, piezo.sensor_length, True)
+    b = np.zeros((n, len(acts)))
+    c = np.zeros((n, len(sens)))
+    if acts:
+        b = piezo.moment_constant / p.body_mass * psi_curves(p, acts, n, piezo.actuator_length)
+    if sens:
+        c = piezo.sensor_constant * psi_curves(p, sens, n, piezo.sensor_length)
+    return b, c
+
+
+def modal_model(p: VehicleParams, piezo: PiezoParams | None, actuators, sensors,
+                n_modes: int = 2, suspension_inputs: bool = False,
+                damping=None) -> control.StateSpace:
+    """The bending-mode model (5.33)-(5.39) as a named state space.
+
+    States ``q1_rate, q1, q2_rate, q2, ...`` (m/s, m; (5.35)); inputs
+    ``V_1..V_m`` (actuator voltages, V), then ``F_L, F_R`` (suspension forces
+    on the body at x_L, x_R, N; (5.38)) if ``suspension_inputs``; outputs
+    ``s_1..s_k`` (sensor voltages, V). ``damping`` as in
+    :func:`mode_parameters`.
+    """
+    n = _n_modes(n_modes)
+    omega, zeta = mode_parameters(p, n, damping)
+    b, c = modal_coefficients(p, piezo, actuators, sensors, n)
+    if b.shape[1] == 0 or c.shape[1] == 0:
+        raise ValueError("modal_model needs at least one actuator and one sensor")
+    ns = 2 * n
+    A = np.zeros((ns, ns))
+    B = np.zeros((ns, b.shape[1] + (2 if suspension_inputs else 0)))
+    C = np.zeros((c.shape[1], ns))
+    for r in range(n):
+        A[2 * r, 2 * r] = -2 * zeta[r] * omega[r]
+        A[2 * r, 2 * r + 1] = -omega[r] ** 2
+        A[2 * r + 1, 2 * r] = 1.0
+        B[2 * r, :b.shape[1]] = b[r]
+        if suspension_inputs:
+            B[2 * r, b.shape[1]:] = [beam.mode_shape(r + 1, x, p.body_length) / p.body_mass
+                                     for x in (p.front_position, p.rear_position)]
+        C[:, 2 * r + 1] = c[r]
+    inputs = [f"V_{i + 1}" for i in range(b.shape[1])] + (["F_L", "F_R"] if suspension_inputs else [])
+    states = [name for r in range(1, n + 1) for name in (f"q{r}_rate", f"q{r}")]
+    return control.ss(A, B, C, np.zeros((C.shape[0], B.shape[1])), inputs=inputs,
+                      outputs=[f"s_{j + 1}" for j in range(c.shape[1])],
+                      states=states, name="bending_modal")
+
+
+# ---------------------------------------------------------------------------
+# Norms
+# ---------------------------------------------------------------------------
+
+class Norms(NamedTuple):
+    """H2 and H-inf norms of each (mode, actuator, sensor) triple.
+
+    ``h2`` and ``hinf`` have shape ``(n_modes, n_actuators, n_sensors)``, in
+    V/V (sensor volts per actuator volt; H2 in V/V s^-1/2).
+    """
+    h2: np.ndarray
+    hinf: np.ndarray
+
+
+def triple_norms(p: VehicleParams, piezo: PiezoParams | None, actuators, sensors,
+                 n_modes: int = 2, method: str = "exact", damping=None) -> Norms:
+    """Norms ||G_rij|| of every triple, by one of four formulas.
+
+    method : ``"exact"`` (closed form, displacement sensor), ``"gawronski"``
+    ((5.25)-(5.26) in Gawronski's modal coordinates), ``"printed"``
+    ((5.25)-(5.26) as printed, raw b and c) or ``"table"`` (the pair behind
+    Table 5.1). See the module docstring.
+    """
+    if method not in _METHODS:
+        raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
+    n = _n_modes(n_modes)
+    omega, zeta = mode_parameters(p, n, damping)
+    b, c = modal_coefficients(p, piezo, actuators, sensors, n)
+    bc = np.abs(b[:, :, None] * c[:, None, :])
+    w = omega[:, None, None]
+    z = zeta[:, None, None]
+    h2_exact = bc / (2 * np.sqrt(z) * w ** 1.5)
+    if method == "exact":
+        peak = np.where(z < 1 / np.sqrt(2), 1 / (2 * z * np.sqrt(1 - z ** 2)), 1.0)
+        return Norms(h2_exact, bc * peak / w ** 2)
+    if method == "gawronski":
+        return Norms(bc / w / (2 * np.sqrt(z * w)), bc / w / (2 * z * w))
+    if method == "printed":
+        return Norms(bc / (2 * np.sqrt(z) * w), bc / (2 * z * w))
+    return Norms(h2_exact, bc / (2 * z * w))
+
+
+def mode_norms(norms: Norms, combine: str = "rms") -> Norms:
+    """Norm of each mode over all actuators and sensors, (5.27)-(5.28).
+
+    ``combine="rms"`` (default) takes the root-sum-square, Gawronski's
+    additive property and what Table 5.1 uses; ``"sum"`` the plain sums as
+    printed. Returns arrays of shape ``(n_modes,)``.
+    """
+    if combine == "rms":
+        f = lambda a: np.sqrt(np.sum(a ** 2, axis=(1, 2)))
+    elif combine == "sum":
+        f = lambda a: np.sum(a, axis=(1, 2))
+    else:
+        raise ValueError(f"combine must be 'rms' or 'sum', got {combine!r}")
+    return Norms(f(norms.h2), f(norms.hinf))
+
+
+def system_norms(norms: Norms) -> tuple[float, float]:
+    """(H2, H-inf) of the whole structure: (5.29) as a root-sum-square over
+    the modes' rms norms, (5.30) as their maximum."""
+    m = mode_norms(norms)
+    return float(np.sqrt(np.sum(m.h2 ** 2))), float(np.max(m.hinf))
+
+
+def placement_indices(norms: Norms) -> Norms:
+    """Placement indices (5.31)-(5.32): ||G_rij|| / ||G_r||, shape as ``norms``.
+
+    ``||G_r||`` is the rms norm of mode r over all the triples given, i.e. the
+    given actuators and sensors are the "larger set" of candidates. A mode
+    with zero norm gets zero indices.
+    """
+    m = mode_norms(norms)
+    out = []
+    for a, tot in ((norms.h2, m.h2), (norms.hinf, m.hinf)):
+        tot = tot[:, None, None]
+        out.append(np.divide(a, tot, out=np.zeros_like(a), where=tot > 0))
+    return Norms(*out)
+
+
+def _strictly_proper_stable(sys):
+    if not isinstance(sys, control.StateSpace):
+        raise TypeError("sys must be a control.StateSpace")
+    if np.any(np.asarray(sys.D) != 0):
+        raise ValueError("the H2 norm needs a strictly proper system (D = 0)")
+    if np.any(np.linalg.eigvals(sys.A).real >= 0):
+        raise ValueError("norms are defined here for stable systems only")
+
+
+def h2_norm(sys: control.StateSpace, method: str = "lyapunov") -> float:
+    """Exact H2 norm (5.23) of a stable, strictly proper state space.
+
+    ``"lyapunov"``: ``sqrt(tr(C P C^T))`` with ``A P + P A^T + B B^T = 0``;
+    ``"frequency"``: numerical integration of ``tr(G* G)`` over frequency;
+    ``"control"``: :func:`control.norm`.
+    """
+    _strictly_proper_stable(sys)
+    A, B, C = (np.asarray(m, float) for m in (sys.A, sys.B, sys.C))
+    if method == "lyapunov":
+        from scipy.linalg import solve_continuous_lyapunov
+        P = solve_continuous_lyapunov(A, -B @ B.T)
+        return float(np.sqrt(np.trace(C @ P @ C.T)))
+    if method == "frequency":
+        eye = np.eye(A.shape[0])
+        f = lambda w: float(np.sum(np.abs(C @ np.linalg.solve(1j * w * eye - A, B)) ** 2))
+        poles = np.abs(np.linalg.eigvals(A))
+        wmax = 1e3 * poles.max()
+        pts = np.unique(np.concatenate([np.abs(np.linalg.eigvals(A).imag), poles]))
+        pts = pts[(pts > 0) & (pts < wmax)]
+        body, _ = integrate.quad(f, 0, wmax, points=pts, limit=500, epsabs=0, epsrel=1e-10)
+        tail, _ = integrate.quad(f, wmax, np.inf, limit=200, epsabs=0, epsrel=1e-10)
+        return float(np.sqrt((body + tail) / np.pi))   # (1/2pi) * 2 * int_0^inf
+    if method == "control":
+        return float(control.norm(sys, 2))
+    raise ValueError(f"method must be 'lyapunov', 'frequency' or 'control', got {method!r}")
+
+
+def hinf_norm(sys: control.StateSpace, method: str = "peak") -> float:
+    """Exact H-inf norm (5.24) of a stable state space.
+
+    ``"peak"``: largest singular value on a log grid refined around each
+    local maximum by a bounded scalar search; ``"slycot"``:
+    :func:`control.norm` with SLICOT's AB13DD.
+    """
+    if not isinstance(sys, control.StateSpace):
+        raise TypeError("sys must be a control.StateSpace")
+    if np.any(np.linalg.eigvals(sys.A).real >= 0):
+        raise ValueError("norms are defined here for stable systems only")
+    if method == "slycot":
+        return float(control.norm(sys, "inf", method="slycot"))
+    if method != "peak":
+        raise ValueError(f"method must be 'peak' or 'slycot', got {method!r}")
+    A, B, C, D = (np.asarray(m, float) for m in (sys.A, sys.B, sys.C, sys.D))
+    eye = np.eye(A.shape[0])
+    sv = lambda w: np.linalg.norm(C @ np.linalg.solve(1j * w * eye - A, B) + D, 2)
+    poles = np.abs(np.linalg.eigvals(A))
+    grid = np.concatenate([[0.0], np.geomspace(1e-3 * poles.min(), 1e3 * poles.max(), 4000)])
+    vals = np.array([sv(w) for w in grid])
+    best = max(vals[0], vals[-1])
+    for k in range(1, len(grid) - 1):
+        if vals[k] >= vals[k - 1] and vals[k] >= vals[k + 1]:
+            res = optimize.minimize_scalar(lambda w: -sv(w), bounds=(grid[k - 1], grid[k + 1]),
+                                           method="bounded", options={"xatol": 1e-12 * grid[k]})
+            best = max(best, -res.fun, vals[k])
+    return float(best)
+
+
+# ---------------------------------------------------------------------------
+# Candidate positions, index curves (Figs 5.11-5.13)
+# ---------------------------------------------------------------------------
+
+def index_curves(p: VehicleParams, piezo: PiezoParams | None, x, sensor: float = 7.84,
+                 n_modes: int = 2, method: str = "exact") -> Norms:
+    """Normalised H2 and H-inf placement indices against actuator position
+    with one fixed sensor (Figs. 5.12-5.13).
+
+    Each grid point of ``x`` carries one actuator; the grid is the "larger
+    set" of (5.31)-(5.32). The indices of each mode are divided by their
+    maximum over ``x``. They are then ``|Psi_r(x)| / max |Psi_r|`` whatever
+    the sensor position (as long as the sensor is not on a node of that
+    mode; a mode the sensor cannot see returns zeros). Arrays of shape
+    ``(n_modes, len(x))``.
+    """
+    norms = triple_norms(p, piezo, np.atleast_1d(x), [sensor], n_modes, method)
+    idx = placement_indices(norms)
+    out = []
+    for a in (idx.h2[:, :, 0], idx.hinf[:, :, 0]):
+        top = a.max(axis=1, keepdims=True)
+        out.append(np.divide(a, top, out=np.zeros_like(a), where=top > 0))
+    return Norms(*out)
+
+
+def candidate_positions(p: VehicleParams, element_length: float = 0.194,
+                        n_modes: int = 2) -> dict[int, list[float]]:
+    """Positions of the maxima of |Psi_r(x)| (m), mode by mode (section 5.3.3).
+
+    Every local maximum of |Psi_r| is returned (refined to 1e-6 m), except
+    those within an element length of the beam's ends (where Psi -> 0 for
+    a free end is not a maximum anyway). Thesis: 13.5 (mode 1); 7.84 and
+    19.16 (mode 2).
+    """
+    l = p.body_length
+    lo, hi = element_length / 2, l - element_length / 2
+    x = np.linspace(lo, hi, 4001)
+    out = {}
+    for r in range(1, _n_modes(n_modes) + 1):
+        f = lambda xx: abs(float(beam.psi(r, xx, element_length, l)))
+        v = np.abs(beam.psi(r, x, element_length, l))
+        found = []
+        for k in range(1, len(x) - 1):
+            if v[k] > v[k - 1] and v[k] >= v[k + 1]:
+                res = optimize.minimize_scalar(lambda xx: -f(xx), bounds=(x[k - 1], x[k + 1]),
+                                               method="bounded", options={"xatol": 1e-7})
+                found.append(float(res.x))
+        out[r] = found
+    return out
+
+
+# ---------------------------------------------------------------------------
+# Configurations and Table 5.1
+# ---------------------------------------------------------------------------
+
+class Configuration(NamedTuple):
+    """Actuator and sensor centre positions of one configuration (m)."""
+    actuators: tuple
+    sensors: tuple
+    description: str
+
+
+def configurations(spacing: float = CENTRE_SPACING, centre: float = 13.5,
+                   candidates: Sequence[float] = THESIS_CANDIDATES) -> dict[int, Configuration]:
+    """The four configurations of Fig. 5.14.
+
+    1: collocated pairs at the three candidate positions (13.5 for mode 1,
+    7.84 and 19.16 for mode 2); 2: one pair at the centre; 3: three
+    actuators at ``centre - spacing, centre, centre + spacing`` and one
+    sensor at the centre; 4: three collocated pairs at those positions.
+    """
+    if not (math.isfinite(spacing) and spacing > 0):
+        raise ValueError(f"spacing must be positive, got {spacing!r}")
+    trio = (centre - spacing, centre, centre + spacing)
+    c = tuple(float(x) for x in candidates)
+    return {
+        1: Configuration(c, c, "collocated pairs at the three candidate positions"),
+        2: Configuration((centre,), (centre,), "one collocated pair at the centre"),
+        3: Configuration(trio, (centre,), "three actuators around the centre, one sensor at it"),
+        4: Configuration(trio, trio, "three collocated pairs around the centre"),
+    }
+
+
+def table_5_1(p: VehicleParams, piezo: PiezoParams | None = None, method: str = "table",
+              spacing: float = CENTRE_SPACING, damping=None) -> dict:
+    """Table 5.1: norms of each mode for configurations 1-4.
+
+    Returns ``{config: {"h2": (q1, q2), "hinf": (q1, q2)}}`` with the norms of
+    ``method`` (see :func:`triple_norms`) combined by root-sum-square.
+    ``method="table"`` reproduces the printed table, ``"exact"`` gives the
+    true norms of (5.33)-(5.39) beside it.
+    """
+    out = {}
+    for k, cfg in configurations(spacing).items():
+        m = mode_norms(triple_norms(p, piezo, cfg.actuators, cfg.sensors, 2, method, damping))
+        out[k] = {"h2": tuple(float(v) for v in m.h2), "hinf": tuple(float(v) for v in m.hinf)}
+    return out
+
+
+class Calibration(NamedTuple):
+    """Result of :func:`calibrate`.
+
+    gain_product : K_a K_s / C_p (N m) fitted to configuration 2's first-mode
+        H-inf entry.
+    lsq_gain_product : the same fitted by least squares on the logs of the
+        ten entries that do not sit on the round-off floor (configs 1-4 mode
+        1, config 1 mode 2, config 4 mode 2), for comparison.
+    spacing : centre spacing (m) that reproduces configuration 4's second-mode
+        H-inf entry exactly.
+    spacing_interval : spacings (m) whose entry rounds to the printed "1.2e-7".
+    """
+    gain_product: float
+    lsq_gain_product: float
+    spacing: float
+    spacing_interval: tuple
+
+
+def calibrate(p: VehicleParams, spacing: float = CENTRE_SPACING) -> Calibration:
+    """Fit the unknowns of Table 5.1 (see the module docstring)."""
+    _check_vehicle(p)
+    unit = PiezoParams()
+    # norms per unit gain product with the default piezo: scale linearly
+    unit_tab = table_5_1(p, unit, "table", spacing)
+    g0 = unit.gain_product
+    gain = g0 * THESIS_TABLE_5_1[2]["hinf"][0] / unit_tab[2]["hinf"][0]
+    logs = []
+    for cfg, modes in ((1, (0, 1)), (2, (0,)), (3, (0,)), (4, (0, 1))):
+        for kind in ("h2", "hinf"):
+            for r in modes:
+                logs.append(math.log(THESIS_TABLE_5_1[cfg][kind][r] / unit_tab[cfg][kind][r]))
+    lsq = g0 * math.exp(float(np.mean(logs)))
+
+    def ratio(s):
+        t = table_5_1(p, unit, "table", s)
+        return t[4]["hinf"][1] / t[1]["hinf"][1]
+
+    def solve(target):
+        return optimize.brentq(lambda s: ratio(s) - target / THESIS_TABLE_5_1[1]["hinf"][1],
+                               1e-3, 1.0, xtol=1e-10)
+    s_fit = solve(THESIS_TABLE_5_1[4]["hinf"][1])
+    return Calibration(float(gain), float(lsq), float(s_fit), (solve(1.15e-7), solve(1.25e-7)))
+
+
+# ---------------------------------------------------------------------------
+# Placement search (beyond the thesis)
+# ---------------------------------------------------------------------------
+
+class SetScore(NamedTuple):
+    """A set of actuator positions (m) and its H2 placement index (-)."""
+    positions: tuple
+    index: float
+
+
+def _grid(p, piezo, step):
+    if not (math.isfinite(step) and step > 0):
+        raise ValueError(f"step must be positive, got {step!r}")
+    lo = piezo.actuator_length / 2
+    return np.arange(lo, p.body_length - lo + 1e-12, step)
+
+
+def _set_scores(p, piezo, positions, sensors, mode):
+    """Squared H2 norms of mode ``mode`` per actuator and sensor term."""
+    n = mode
+    x = np.asarray(positions, float)
+    b, _ = modal_coefficients(p, piezo, x, [], n)
+    omega, zeta = mode_parameters(p, n)
+    a2 = (b[n - 1] / (2 * np.sqrt(zeta[n - 1]) * omega[n - 1] ** 1.5)) ** 2
+    if isinstance(sensors, str):
+        if sensors != "collocated":
+            raise ValueError(f"sensors must be positions or 'collocated', got {sensors!r}")
+        _, c = modal_coefficients(p, piezo, [], x, n)
+        return a2, c[n - 1] ** 2
+    _, c = modal_coefficients(p, piezo, [], sensors, n)
+    return a2, np.full(len(x), np.nan), float(np.sum(c[n - 1] ** 2))
+
+
+def _score(a2_sum, c2_sum):
+    return np.sqrt(a2_sum * c2_sum)
+
+
+def search(p: VehicleParams, piezo: PiezoParams | None = None, k: int = 1,
+           sensors="collocated", step: float = 0.1, min_spacing: float | None = None,
+           mode: int = 1, top: int = 5) -> list[SetScore]:
+    """Best sets of ``k`` actuator positions on a grid by the H2 index of ``mode``.
+
+    Candidate centres lie every ``step`` m along the beam; in a set no two
+    centres are closer than ``min_spacing`` (default the stack length, so
+    stacks do not overlap). ``sensors`` is ``"collocated"`` (a sensor at
+    each actuator) or a sequence of fixed sensor positions. The index of a
+    set is its exact mode-``mode`` H2 norm divided by that of the whole grid
+    (every grid point an actuator, and with collocated sensors a sensor)
+    -- the "as close as possible to the larger set" criterion of section
+    5.3.2. Returns the ``top`` best sets, best first. ``k`` is 1, 2 or 3.
+    """
+    piezo = _piezo(piezo)
+    if k not in (1, 2, 3):
+        raise ValueError(f"k must be 1, 2 or 3, got {k!r}")
+    if not (isinstance(top, int) and top >= 1):
+        raise ValueError(f"top must be a positive integer, got {top!r}")
+    scores, combos, total = _all_sets(p, piezo, k, sensors, step, min_spacing, mode)
+    order = np.argsort(-scores)[:top]
+    x = _grid(p, piezo, step)
+    return [SetScore(tuple(float(x[i]) for i in combos[j]), float(scores[j] / total))
+            for j in order]
+
+
+def _all_sets(p, piezo, k, sensors, step, min_spacing, mode):
+    x = _grid(p, piezo, step)
+    gap = piezo.actuator_length if min_spacing is None else float(min_spacing)
+    if gap < 0:
+        raise ValueError(f"min_spacing must be >= 0, got {min_spacing!r}")
+    terms = _set_scores(p, piezo, x, sensors, mode)
+    a2 = terms[0]
+    collocated = len(terms) == 2
+    combos = np.array([c for c in itertools.combinations(range(len(x)), k)
+                       if all(x[c[i + 1]] - x[c[i]] >= gap - 1e-9 for i in range(k - 1))])
+    a_sum = a2[combos].sum(axis=1)
+    c_sum = terms[1][combos].sum(axis=1) if collocated else terms[2]
+    total = _score(a2.sum(), terms[1].sum() if collocated else terms[2])
+    return _score(a_sum, c_sum), combos, total
+
+
+def rank(p: VehicleParams, piezo: PiezoParams | None, actuators, sensors="collocated",
+         step: float = 0.1, min_spacing: float | None = None, mode: int = 1) -> tuple[int, float]:
+    """Rank of a given actuator set among the grid sets of :func:`search`.
+
+    Returns ``(rank, index)``: 1 + the number of grid sets of the same size
+    with a strictly larger H2 index, and the set's own index (relative to the
+    same grid total). The set itself need not lie on the grid.
+    """
+    piezo = _piezo(piezo)
+    acts = _positions("actuators", actuators, p.body_length, piezo.actuator_length)
+    scores, _, total = _all_sets(p, piezo, len(acts), sensors, step, min_spacing, mode)
+    terms = _set_scores(p, piezo, acts, sensors, mode)
+    own = _score(terms[0].sum(), terms[1].sum() if len(terms) == 2 else terms[2])
+    return int(np.sum(scores > own * (1 + 1e-12)) + 1), float(own / total)
