@@ -3,6 +3,7 @@ title: "railvib: active vibration control of flexible railway vehicles"
 author: "The railvib project"
 copyright: "2026"
 only_build_toc_files: true
+bibtex_reference_style: author_year
 bibtex_bibfiles:
   - references.bib
 

@@ -71,7 +71,6 @@ the product to one entry (configuration 2, first-mode H-inf norm). See
 
 from __future__ import annotations
 
-import itertools
 import math
 from typing import NamedTuple, Sequence
 
@@ -158,12 +157,11 @@ def mode_parameters(p: VehicleParams, n_modes: int = 2, damping=None):
     _check_vehicle(p)
     n = _n_modes(n_modes)
     omega = 2 * np.pi * beam.mode_frequencies(p.first_bending_frequency, n)
-    zeta = np.full(n, p.bending_damping if damping is None else np.nan)
-    if damping is not None:
-        zeta = np.broadcast_to(np.asarray(damping, dtype=float), (n,)).copy() \
-            if np.ndim(damping) == 0 or len(damping) == n else None
-        if zeta is None:
-            raise ValueError(f"damping must be a float or {n} values, got {damping!r}")
+    zeta = np.asarray(p.bending_damping if damping is None else damping, dtype=float)
+    if zeta.ndim == 0:
+        zeta = np.full(n, float(zeta))
+    if zeta.shape != (n,):
+        raise ValueError(f"damping must be a float or {n} values, got {damping!r}")
     if not np.all((zeta > 0) & (zeta < 1)):
         raise ValueError(f"damping ratios must lie in (0, 1), got {zeta.tolist()!r}")
     return omega, zeta
@@ -541,8 +539,10 @@ class SetScore(NamedTuple):
 def _grid(p, piezo, step):
     if not (math.isfinite(step) and step > 0):
         raise ValueError(f"step must be positive, got {step!r}")
-    lo = piezo.actuator_length / 2
-    return np.arange(lo, p.body_length - lo + 1e-12, step)
+    # symmetric about the body centre, which is a grid point
+    half = (p.body_length - piezo.actuator_length) / 2
+    j = np.arange(-math.floor(half / step + 1e-9), math.floor(half / step + 1e-9) + 1)
+    return p.body_length / 2 + step * j
 
 
 def _set_scores(p, piezo, positions, sensors, mode):
@@ -570,7 +570,8 @@ def search(p: VehicleParams, piezo: PiezoParams | None = None, k: int = 1,
            mode: int = 1, top: int = 5) -> list[SetScore]:
     """Best sets of ``k`` actuator positions on a grid by the H2 index of ``mode``.
 
-    Candidate centres lie every ``step`` m along the beam; in a set no two
+    Candidate centres lie every ``step`` m along the beam, symmetric about
+    and including the body centre; in a set no two
     centres are closer than ``min_spacing`` (default the stack length, so
     stacks do not overlap). ``sensors`` is ``"collocated"`` (a sensor at
     each actuator) or a sequence of fixed sensor positions. The index of a
@@ -584,27 +585,51 @@ def search(p: VehicleParams, piezo: PiezoParams | None = None, k: int = 1,
         raise ValueError(f"k must be 1, 2 or 3, got {k!r}")
     if not (isinstance(top, int) and top >= 1):
         raise ValueError(f"top must be a positive integer, got {top!r}")
-    scores, combos, total = _all_sets(p, piezo, k, sensors, step, min_spacing, mode)
-    order = np.argsort(-scores)[:top]
     x = _grid(p, piezo, step)
-    return [SetScore(tuple(float(x[i]) for i in combos[j]), float(scores[j] / total))
-            for j in order]
+    total = _grid_total(p, piezo, sensors, step, mode)
+    best_s, best_c = np.empty(0), np.empty((0, k), dtype=int)
+    for scores, combos in _chunks(p, piezo, k, sensors, step, min_spacing, mode):
+        s = np.concatenate([best_s, scores])
+        c = np.concatenate([best_c, combos])
+        keep = np.argsort(-s, kind="stable")[:top]
+        best_s, best_c = s[keep], c[keep]
+    return [SetScore(tuple(float(x[i]) for i in c), float(s / total))
+            for s, c in zip(best_s, best_c)]
 
 
-def _all_sets(p, piezo, k, sensors, step, min_spacing, mode):
+def _chunks(p, piezo, k, sensors, step, min_spacing, mode):
+    """Yield (scores, combos) for all admissible k-sets, grouped by first index."""
     x = _grid(p, piezo, step)
     gap = piezo.actuator_length if min_spacing is None else float(min_spacing)
-    if gap < 0:
+    if not (math.isfinite(gap) and gap >= 0):
         raise ValueError(f"min_spacing must be >= 0, got {min_spacing!r}")
     terms = _set_scores(p, piezo, x, sensors, mode)
     a2 = terms[0]
     collocated = len(terms) == 2
-    combos = np.array([c for c in itertools.combinations(range(len(x)), k)
-                       if all(x[c[i + 1]] - x[c[i]] >= gap - 1e-9 for i in range(k - 1))])
-    a_sum = a2[combos].sum(axis=1)
-    c_sum = terms[1][combos].sum(axis=1) if collocated else terms[2]
-    total = _score(a2.sum(), terms[1].sum() if collocated else terms[2])
-    return _score(a_sum, c_sum), combos, total
+    c2 = terms[1] if collocated else None
+    n = len(x)
+    ok = (x[None, :] - x[:, None]) >= gap - 1e-9          # ok[i, j]: j after i, far enough
+    for i in range(n):
+        if k == 1:
+            combos = np.array([[i]])
+        else:
+            js = np.flatnonzero(ok[i])
+            if k == 2:
+                combos = np.column_stack([np.full(len(js), i), js])
+            else:
+                jj, ll = np.nonzero(ok[np.ix_(js, js)])
+                combos = np.column_stack([np.full(len(jj), i), js[jj], js[ll]])
+        if len(combos) == 0:
+            continue
+        a_sum = a2[combos].sum(axis=1)
+        c_sum = c2[combos].sum(axis=1) if collocated else terms[2]
+        yield _score(a_sum, c_sum), combos
+
+
+def _grid_total(p, piezo, sensors, step, mode):
+    x = _grid(p, piezo, step)
+    terms = _set_scores(p, piezo, x, sensors, mode)
+    return float(_score(terms[0].sum(), terms[1].sum() if len(terms) == 2 else terms[2]))
 
 
 def rank(p: VehicleParams, piezo: PiezoParams | None, actuators, sensors="collocated",
@@ -617,7 +642,11 @@ def rank(p: VehicleParams, piezo: PiezoParams | None, actuators, sensors="colloc
     """
     piezo = _piezo(piezo)
     acts = _positions("actuators", actuators, p.body_length, piezo.actuator_length)
-    scores, _, total = _all_sets(p, piezo, len(acts), sensors, step, min_spacing, mode)
+    if len(acts) > 3:
+        raise ValueError("rank handles sets of 1 to 3 actuators")
+    total = _grid_total(p, piezo, sensors, step, mode)
     terms = _set_scores(p, piezo, acts, sensors, mode)
-    own = _score(terms[0].sum(), terms[1].sum() if len(terms) == 2 else terms[2])
-    return int(np.sum(scores > own * (1 + 1e-12)) + 1), float(own / total)
+    own = float(_score(terms[0].sum(), terms[1].sum() if len(terms) == 2 else terms[2]))
+    better = sum(int(np.sum(s > own * (1 + 1e-12)))
+                 for s, _ in _chunks(p, piezo, len(acts), sensors, step, min_spacing, mode))
+    return better + 1, own / total

@@ -1,0 +1,281 @@
+"""Closing the chapter-6 controllers around the vehicle (sections 6.1-6.3).
+
+:func:`close_loop` connects a controller (any named StateSpace whose inputs
+are vehicle outputs and whose outputs are ``u_L``, ``u_R``) to the rigid or
+flexible vehicle with :func:`control.interconnect`, either directly (ideal
+actuators: the force demand is the force) or through the compensated
+electro-hydraulic actuator of chapter 5 (section 6.3).
+
+Hydraulic actuators
+-------------------
+Each actuator sits across the secondary suspension it drives, so its
+extension velocity is the rate of that suspension's deflection. The vehicle
+model has no such output; :func:`with_deflection_rates` adds
+``defl_rate_L`` and ``defl_rate_R`` (m/s) as the rows ``C_defl A`` built
+from the deflection outputs (the deflections have no direct path from any
+input, so their rates are ``C_defl A x`` exactly; this is checked). Signal
+flow per side ``s`` in {L, R}:
+
+    controller -> u_s_demand -> actuator_s(force_demand, ext_vel = defl_rate_s)
+               -> u_s (force into the vehicle)
+
+Signs agree without any flip: a positive ``u_s`` pushes the body up and the
+bogie down, i.e. extends the actuator, which is the positive force of
+:mod:`railvib.hydraulic`; a positive ``defl_rate_s`` lengthens it.
+
+Numerics: with the actuator the closed loop has poles from -0.1 to
+-3e6 rad/s (the lead network of (5.14)), and the Lyapunov equation of
+:func:`railvib.assess.rms` loses all accuracy (condition number of A ~1e18;
+it returned 27 mm instead of 11.0 mm for a deflection). :func:`rms` therefore
+applies a diagonal similarity (``scipy.linalg.matrix_balance``) first,
+which leaves every output unchanged; after balancing the covariance RMS
+agrees with the frequency-domain RMS to 1e-4.
+
+All signals SI. PSD helpers return one-sided spectra in (unit)^2/Hz on the
+given frequency grid (Hz), ready for plotting.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+import scipy.linalg as sla
+import control
+
+from . import assess, hydraulic
+from .lqg import lqg, Q1_DEFAULT, Q2_DEFAULT
+from .model import vehicle, ACC_OUTPUTS, DEFL_OUTPUTS, CONTROL_INPUTS, TRACK_INPUTS
+from .params import VehicleParams
+from .skyhook import skyhook
+
+__all__ = ["with_deflection_rates", "close_loop", "balance", "is_stable", "rms",
+           "rms_display", "psd", "force_ratio", "figure_psds", "figure_pulse_responses",
+           "RATE_OUTPUTS", "LOOP_OUTPUTS", "FIGURE_CASES"]
+
+RATE_OUTPUTS = ["defl_rate_L", "defl_rate_R"]
+#: Outputs of every closed loop (SI): accelerations, deflections, actual forces.
+LOOP_OUTPUTS = ACC_OUTPUTS + DEFL_OUTPUTS + CONTROL_INPUTS
+DEMAND_OUTPUTS = ["u_L_demand", "u_R_demand"]
+
+
+def with_deflection_rates(sys: control.StateSpace) -> control.StateSpace:
+    """``sys`` with two more outputs, ``defl_rate_L`` and ``defl_rate_R`` (m/s).
+
+    They are ``d(defl_s)/dt = C_s A x + C_s B u``, with ``C_s`` the rows of the
+    outputs ``defl_L``, ``defl_R``. Raises ``ValueError`` if a deflection has
+    direct feedthrough (its rate would then need the input's derivative) or
+    if ``C_s B`` is not zero (the rate would feed through from the inputs,
+    which the actuator loop does not allow for).
+    """
+    labels = list(sys.output_labels)
+    missing = [o for o in DEFL_OUTPUTS if o not in labels]
+    if missing:
+        raise KeyError(f"outputs {missing} not in the model; it has {labels}")
+    rows = [labels.index(o) for o in DEFL_OUTPUTS]
+    A, B = np.asarray(sys.A, float), np.asarray(sys.B, float)
+    C, D = np.asarray(sys.C, float), np.asarray(sys.D, float)
+    if np.any(D[rows] != 0):
+        raise ValueError("a deflection output has direct feedthrough")
+    Cd = C[rows]
+    Dr = Cd @ B
+    if np.any(np.abs(Dr) > 1e-12 * max(1.0, np.abs(Cd @ A).max())):
+        raise ValueError("deflection rates would feed through from the inputs")
+    return control.ss(A, B, np.vstack([C, Cd @ A]), np.vstack([D, np.zeros_like(Dr)]),
+                      inputs=sys.input_labels, outputs=labels + RATE_OUTPUTS,
+                      states=sys.state_labels, name=sys.name)
+
+
+def _renamed(sys, inputs=None, outputs=None, name=None):
+    """Same matrices and state names, new signal names."""
+    return control.ss(sys.A, sys.B, sys.C, sys.D,
+                      inputs=list(inputs or sys.input_labels),
+                      outputs=list(outputs or sys.output_labels),
+                      states=list(sys.state_labels), name=name or sys.name)
+
+
+def close_loop(plant: control.StateSpace, controller: control.StateSpace,
+               actuator: str = "ideal", hp: hydraulic.HydraulicParams | None = None,
+               name: str | None = None) -> control.StateSpace:
+    """Closed loop of a vehicle and a chapter-6 controller.
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        A vehicle of :func:`railvib.model.vehicle` (rigid or flexible), or
+        any model with the same signal names.
+    controller : control.StateSpace
+        Inputs: any of the plant's outputs (e.g. ``acc_L, acc_R`` for the
+        skyhook controller, ``acc_L, acc_C, acc_R`` for LQG); outputs
+        ``u_L, u_R`` (N). Must be strictly proper (the accelerations feed
+        through from u, so a proper controller would make an algebraic loop).
+    actuator : "ideal" or "hydraulic"
+        ``"ideal"``: the demand is applied as the force. ``"hydraulic"``: the
+        force passes through :func:`railvib.hydraulic.closed_loop_actuator`
+        (section 6.3), driven by the demand and by the suspension deflection
+        rate.
+    hp : HydraulicParams, optional
+        Actuator data (Table B.1 defaults).
+    name : str, optional
+        Name of the returned system.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``w_front, w_rear`` (m/s). Outputs ``acc_L, acc_C, acc_R``
+        (m/s^2), ``defl_L, defl_R`` (m), ``u_L, u_R`` (N, force acting on the
+        vehicle); with hydraulic actuators also ``u_L_demand, u_R_demand``
+        (N) and ``defl_rate_L, defl_rate_R`` (m/s). States are the
+        subsystems' states prefixed with their system names. Every output is
+        strictly proper from the track.
+    """
+    if actuator not in ("ideal", "hydraulic"):
+        raise ValueError(f"actuator must be 'ideal' or 'hydraulic', got {actuator!r}")
+    bad_in = [s for s in controller.input_labels if s not in plant.output_labels]
+    if bad_in:
+        raise KeyError(f"controller inputs {bad_in} are not plant outputs "
+                       f"{list(plant.output_labels)}")
+    if sorted(controller.output_labels) != sorted(CONTROL_INPUTS):
+        raise ValueError(f"controller outputs must be {CONTROL_INPUTS}, got "
+                         f"{list(controller.output_labels)}")
+    if np.any(np.asarray(controller.D) != 0):
+        raise ValueError("controller must be strictly proper (D = 0): the measured "
+                         "accelerations feed through from the forces")
+    name = name or f"{plant.name}+{controller.name}" + (
+        "+hydraulic" if actuator == "hydraulic" else "")
+    plant_outputs = [o for o in ACC_OUTPUTS + DEFL_OUTPUTS if o in plant.output_labels]
+    plant_keep = _renamed(plant)        # own copy, so names cannot clash
+    if actuator == "ideal":
+        return control.interconnect([plant_keep, controller], inputs=TRACK_INPUTS,
+                                    outputs=plant_outputs + CONTROL_INPUTS, name=name)
+    plant_r = with_deflection_rates(plant)
+    ctrl = _renamed(controller, outputs=[f"{u}_demand" for u in controller.output_labels])
+    blocks = [plant_r, ctrl]
+    for side in ("L", "R"):
+        act = hydraulic.closed_loop_actuator(hp, name=f"actuator_{side}")
+        blocks.append(_renamed(act, inputs=[f"u_{side}_demand", f"defl_rate_{side}"],
+                               outputs=[f"u_{side}"], name=f"actuator_{side}"))
+    return control.interconnect(blocks, inputs=TRACK_INPUTS,
+                                outputs=plant_outputs + CONTROL_INPUTS
+                                + DEMAND_OUTPUTS + RATE_OUTPUTS, name=name)
+
+
+def balance(sys: control.StateSpace) -> control.StateSpace:
+    """Diagonal similarity ``x = T z`` that balances A (no permutation).
+
+    Input-output behaviour and state names are unchanged; the states are
+    rescaled, so read them only through the outputs."""
+    A = np.asarray(sys.A, float)
+    if A.size == 0:
+        return sys
+    _, (scale, _perm) = sla.matrix_balance(A, permute=False, separate=True)
+    d = np.asarray(scale, float)
+    return control.ss(A * d[None, :] / d[:, None], np.asarray(sys.B) / d[:, None],
+                      np.asarray(sys.C) * d[None, :], sys.D, inputs=sys.input_labels,
+                      outputs=sys.output_labels, states=sys.state_labels, name=sys.name)
+
+
+def is_stable(sys: control.StateSpace) -> bool:
+    """True if every eigenvalue of A has a negative real part."""
+    A = np.asarray(sys.A, float)
+    return A.size == 0 or bool(np.linalg.eigvals(A).real.max() < 0)
+
+
+def rms(cl: control.StateSpace, p: VehicleParams, outputs=None) -> dict:
+    """Covariance RMS (SI) of a closed loop, after :func:`balance` (see module
+    doc); otherwise as :func:`railvib.assess.rms` (exact delayed track)."""
+    return assess.rms(balance(cl), p, outputs)
+
+
+def rms_display(cl: control.StateSpace, p: VehicleParams, outputs=None) -> dict:
+    """:func:`rms` in the tables' units: %g, mm, kN."""
+    return assess.to_display(rms(cl, p, outputs))
+
+
+def psd(cl: control.StateSpace, p: VehicleParams, f, outputs=None) -> dict:
+    """One-sided PSDs under the thesis track, ``{output: array like f}``, SI."""
+    return assess.psd(cl, p, np.asarray(f, float), outputs)
+
+
+def force_ratio(p: VehicleParams, controller: control.StateSpace, f,
+                plant: control.StateSpace | None = None,
+                hp: hydraulic.HydraulicParams | None = None,
+                reference: str = "ideal_loop") -> dict:
+    """Fig 6.25: magnitude ratio of the real to the ideal actuator force.
+
+    ``reference="ideal_loop"`` (default): ``|H_real(f)| / |H_ideal(f)|``,
+    where H is the response (front and delayed rear input combined, (3.11))
+    of the force ``u_s`` to the track, in the loop with hydraulic actuators
+    and in the loop with ideal ones. ``reference="demand"``: the actual
+    force over the controller's demand within the hydraulic loop.
+
+    ``plant`` defaults to the flexible vehicle. Returns ``{"u_L": array,
+    "u_R": array}`` (dimensionless, shape of ``f``).
+    """
+    f = np.asarray(f, float)
+    plant = vehicle(p, flexible=True) if plant is None else plant
+    real = close_loop(plant, controller, "hydraulic", hp)
+    Hr = assess.track_response(real, p, f, CONTROL_INPUTS + DEMAND_OUTPUTS)
+    if reference == "ideal_loop":
+        ideal = close_loop(plant, controller, "ideal")
+        Hi = assess.track_response(ideal, p, f, CONTROL_INPUTS)
+        return {u: np.abs(Hr[k]) / np.abs(Hi[k]) for k, u in enumerate(CONTROL_INPUTS)}
+    if reference == "demand":
+        return {u: np.abs(Hr[k]) / np.abs(Hr[k + 2]) for k, u in enumerate(CONTROL_INPUTS)}
+    raise ValueError(f"reference must be 'ideal_loop' or 'demand', got {reference!r}")
+
+
+# --- the systems behind the chapter-6 figures --------------------------------
+
+#: Figure groups: case -> figures it feeds.
+FIGURE_CASES = {
+    "skyhook": "Figs 6.5-6.9 (c_b = 12e4, c_1 = 4)",
+    "lqg_rigid": "Figs 6.12-6.16 (K_rLQG, q_1 = 1/0.1^2, q_2 = 1/0.012^2)",
+    "lqg_flexible": "Figs 6.17-6.21 (K_LQG, same weights)",
+    "actuator": "Figs 6.22-6.24 (G + K_sky, ideal vs hydraulic actuators)",
+}
+
+
+@lru_cache(maxsize=None)
+def _figure_systems(p: VehicleParams, case: str) -> dict:
+    Gr, G = vehicle(p, flexible=False), vehicle(p, flexible=True)
+    if case == "skyhook":
+        k = skyhook(p, 12e4, 4.0)
+        return {"G_r (passive)": Gr, "G (passive)": G,
+                "G_r + K_sky": close_loop(Gr, k), "G + K_sky": close_loop(G, k)}
+    if case == "lqg_rigid":
+        k = lqg(p, Q1_DEFAULT, Q2_DEFAULT, flexible=False)
+        return {"G_r (passive)": Gr, "G (passive)": G,
+                "G_r + K_rLQG": close_loop(Gr, k), "G + K_rLQG": close_loop(G, k)}
+    if case == "lqg_flexible":
+        k = lqg(p, Q1_DEFAULT, Q2_DEFAULT, flexible=True)
+        return {"G (passive)": G, "G + K_LQG": close_loop(G, k)}
+    if case == "actuator":
+        k = skyhook(p, 12e4, 4.0)
+        return {"G + K_sky, ideal act.": close_loop(G, k),
+                "G + K_sky, real act.": close_loop(G, k, "hydraulic")}
+    raise ValueError(f"case must be one of {list(FIGURE_CASES)}, got {case!r}")
+
+
+def figure_psds(p: VehicleParams, case: str, f) -> dict:
+    """PSDs behind a chapter-6 figure group (see ``FIGURE_CASES``).
+
+    Returns ``{curve label: {output: PSD array}}`` with outputs ``acc_L,
+    acc_C, acc_R`` ((m/s^2)^2/Hz) for every curve and ``u_L, u_R`` (N^2/Hz)
+    for the controlled ones; passive curves are included for reference.
+    """
+    f = np.asarray(f, float)
+    out = {}
+    for label, sys in _figure_systems(p, case).items():
+        names = [o for o in ACC_OUTPUTS + CONTROL_INPUTS if o in sys.output_labels]
+        out[label] = psd(sys, p, f, names)
+    return out
+
+
+def figure_pulse_responses(p: VehicleParams, case: str, duration: float = 5.0,
+                           dt: float = 1e-3) -> dict:
+    """Responses to the 0.3 s track-velocity pulse of Fig 4.3 (the thesis's
+    "step responses", Figs 6.5, 6.12, 6.17), ``{curve label: {"t": ...,
+    output: array}}``; see :func:`railvib.assess.pulse_response`."""
+    return {label: assess.pulse_response(balance(sys), p, duration, dt)
+            for label, sys in _figure_systems(p, case).items()}
