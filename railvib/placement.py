@@ -57,9 +57,19 @@ See :func:`configurations`. The spacing of the three mounting positions
 around the centre in configurations 3 and 4 is not printed. It is fixed by
 the one entry that depends on it, configuration 4's second-mode H-inf norm
 (1.2e-7, which scales with the square of the spacing): the fit gives
-0.0975 m, and the rounding of "1.2" allows 0.0955-0.0996 m. The default
+0.0974 m, and the rounding of "1.2" allows 0.0954-0.0994 m. The default
 ``L_p / 2 = 0.097 m`` lies inside; adjacent stacks (0.194 m) would give
-4.8e-7 and a round 0.1 m would give 1.26e-7.
+4.8e-7 and a round 0.1 m 1.29e-7. With it, configuration 4's one-digit H2
+entry "2e-9" comes out as 2.24e-9 (it rounds to the print, but is 12 % off).
+
+Damping of the second mode
+--------------------------
+With 5 % damping for both modes (section 4.6) configuration 1's second-mode
+entries come out 1-2 % high (3.03e-6, 1.64e-4 against 3.0e-6, 1.61e-4). A
+damping ratio of 0.051 for mode 2 -- the value of the coupled model's
+eigenvalue table in section 4.6 -- reproduces both to the printed digits,
+which suggests the thesis used it; ``damping=(0.05, 0.051)`` selects it.
+The default stays ``p.bending_damping``.
 
 Absolute level
 --------------

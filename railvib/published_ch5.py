@@ -38,6 +38,12 @@ ERRATA_CH5 = {
             "Hinf = |bc|/(2 zeta w) ((5.26) with raw b, c: w_r times the exact "
             "norm), combined by root-sum-square; (5.25) as printed (2 sqrt(zeta) w) "
             "and the plain sums (5.27)-(5.28) do not give the table",
+    "E5.3": "(5.3)/(5.13): the annulus pressure-flow term has the wrong sign; as "
+            "printed the annulus pressure is unstable (pole near +551 rad/s)",
+    "E5.4": "(5.13), row 4: beta k_c2 / V_2 stands in the P_1 column; it belongs "
+            "in the P_2 column",
+    "E5.5": "(5.13) uses one piston area; the published margins and bandwidth "
+            "need the two areas of Table B.1 (annulus a_a, bore a_b)",
 }
 
 _HYD = "Section 5.1.6 force loop"

@@ -23,11 +23,11 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import assess, model
+from . import assess, model, published_ch5
 from .params import VehicleParams, thesis_defaults
-from .thesis_data import PUBLISHED, Published
+from .thesis_data import ERRATA as _ERRATA_PASSIVE, PUBLISHED, Published
 
-__all__ = ["evaluate", "entries", "allowed_deviation", "format_table"]
+__all__ = ["evaluate", "entries", "allowed_deviation", "format_table", "SOURCES", "ERRATA"]
 
 
 def allowed_deviation(entry: Published) -> float:
@@ -72,7 +72,11 @@ def compute_passive(p: VehicleParams, quantity: tuple) -> float:
 
 #: (published entries, function computing their quantities) for each part of
 #: the thesis that railvib covers. A chapter module adds its own pair here.
-SOURCES = [(PUBLISHED, compute_passive)]
+SOURCES = [(PUBLISHED, compute_passive),
+           (published_ch5.PUBLISHED, published_ch5.compute)]
+
+#: Every errata item cited by a scorecard entry: id -> one-line title.
+ERRATA = {**_ERRATA_PASSIVE, **published_ch5.ERRATA_CH5}
 
 
 def evaluate(entry: Published, reproduced: float) -> dict:

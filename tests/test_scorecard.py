@@ -25,10 +25,13 @@ def test_a_wrong_value_is_a_miss_and_an_erratum_is_not_judged():
     assert scorecard.evaluate(err, 5.0)["status"] == "erratum"
 
 
-def test_every_erratum_entry_names_an_errata_item():
-    for entry in PUBLISHED:
-        if entry.tolerance == "erratum":
-            assert entry.errata
+def test_every_erratum_entry_names_a_known_errata_item():
+    for published, _ in scorecard.SOURCES:
+        for entry in published:
+            if entry.tolerance == "erratum":
+                assert entry.errata
+            if entry.errata:
+                assert entry.errata in scorecard.ERRATA, entry
 
 
 def test_chapter_4_scorecard_has_no_miss():

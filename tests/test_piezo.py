@@ -1,0 +1,88 @@
+"""Tests for railvib.piezo (thesis section 5.2, Tables B.2/B.3).
+
+The constants derived from the tables are checked against hand-computed
+values to 1e-9 relative (pure arithmetic). The calibrated fields are checked
+only for their bookkeeping (flags, product kept by piezo_defaults).
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from railvib import piezo as pz
+from railvib.model import vehicle
+
+
+@pytest.fixture(scope="module")
+def pp():
+    return pz.piezo_defaults()
+
+
+def test_defaults_are_tables_b2_b3(pp):
+    assert (pp.stack_length, pp.disk_thickness, pp.disk_diameter) == (0.194, 5e-4, 0.045)
+    assert (pp.d33, pp.s33E, pp.stack_max_force) == (6.80e-10, 23e-12, 50000.0)
+    assert (pp.patch_length, pp.patch_thickness, pp.patch_width) == (0.02, 2.5e-4, 0.025)
+    assert (pp.patch_modulus, pp.patch_capacitance) == (6.70e10, 1.05e-7)
+    assert (pp.k31, pp.g31) == (0.34, -1.15e-2)
+    assert pp.stacks_per_position == 20 and pp.max_voltage == 1000.0
+
+
+def test_actuator_constants_by_hand(pp):
+    e33 = 6.80e-10 / 23e-12                       # 29.565 C/m^2
+    area = math.pi * 0.045 ** 2 / 4               # 1.5904e-3 m^2
+    assert pp.e33 == pytest.approx(e33, rel=1e-12)
+    assert pp.e33 == pytest.approx(29.5652, rel=1e-5)
+    assert pp.stack_area == pytest.approx(area, rel=1e-12)
+    assert pp.stack_force_constant == pytest.approx(area * e33 / 5e-4, rel=1e-12)
+    assert pp.stack_force_constant == pytest.approx(94.043, rel=1e-4)
+    # (5.19) times 20 stacks, d_p = 1 m
+    assert pp.moment_constant == pytest.approx(20 * area * e33 * pp.lever_arm / 5e-4, rel=1e-12)
+    assert pp.disks_per_stack == 388
+    assert pp.voltage_at_max_force == pytest.approx(50000 / (area * e33 / 5e-4), rel=1e-12)
+    assert pp.actuator_length == 0.194
+
+
+def test_sensor_constants_by_hand(pp):
+    eps = 1.05e-7 * 2.5e-4 / (0.02 * 0.025)
+    assert pp.patch_permittivity == pytest.approx(eps, rel=1e-12)
+    assert pp.d31 == pytest.approx(-1.15e-2 * eps, rel=1e-12)
+    assert pp.d31_from_coupling == pytest.approx(0.34 ** 2 / (-1.15e-2 * 6.7e10), rel=1e-12)
+    # charge route K_s / C_p equals the open-circuit g31 route
+    g31_route = 1.15e-2 * 6.7e10 * 2.5e-4 * pp.sensor_offset / 0.02
+    assert pp.sensor_constant == pytest.approx(g31_route, rel=1e-12)
+    assert pp.sensor_constant > 0 and pp.sensor_length == 0.02
+
+
+def test_calibrated_fields_and_product(pp):
+    flagged = [f.name for f in dataclasses.fields(pp) if f.metadata.get("calibrated")]
+    assert flagged == list(pz.CALIBRATED_FIELDS)
+    assert pp.gain_product == pytest.approx(pz.TABLE_5_1_GAIN_PRODUCT, rel=1e-4)
+    other = pz.piezo_defaults(lever_arm=1.6)
+    assert other.lever_arm == 1.6
+    assert other.moment_constant == pytest.approx(1.6 * pp.moment_constant, rel=1e-12)
+    assert other.gain_product == pytest.approx(pp.gain_product, rel=1e-12)
+
+
+@pytest.mark.parametrize("field,value", [
+    ("stack_length", -0.1), ("disk_diameter", 0.0), ("d33", float("nan")),
+    ("g31", 1.15e-2), ("k31", 1.2), ("stacks_per_position", 20.5),
+    ("lever_arm", -1.0), ("patch_capacitance", "1e-7"), ("max_voltage", True),
+])
+def test_invalid_input_names_field(field, value):
+    with pytest.raises(ValueError, match=field):
+        pz.PiezoParams(**{field: value})
+
+
+def test_disk_thicker_than_stack_rejected():
+    with pytest.raises(ValueError, match="disk_thickness"):
+        pz.PiezoParams(stack_length=1e-4)
+
+
+def test_vehicle_model_accepts_piezo(p, pp):
+    g = vehicle(p, flexible=True, n_modes=2, actuators=[13.5], sensors=[13.5], piezo=pp)
+    assert "V_1" in g.input_labels and "s_1" in g.output_labels
+    col = g.input_labels.index("V_1")
+    row = g.state_labels.index("q1_rate")
+    assert np.asarray(g.B)[row, col] != 0
