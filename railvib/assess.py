@@ -90,6 +90,12 @@ def state_covariance(sys, p: VehicleParams, method: str = "exact") -> np.ndarray
     _, A, Bw, _, _ = _parts(sys, outputs=[])
     _check_stable(A)
     q = white_noise_intensity(p)
+    # Work in diagonally balanced coordinates x = T x_b: stiff loops (a
+    # hydraulic actuator's poles near -3e6 rad/s beside body modes near -1)
+    # otherwise make the Lyapunov solution lose every digit.
+    _, (scale, _) = sla.matrix_balance(A, permute=False, separate=True)
+    A = A * scale[None, :] / scale[:, None]
+    Bw = Bw / scale[:, None]
     Bf, Br = Bw[:, [0]], Bw[:, [1]]
     E = sla.expm(A * p.delay)
     lyap = sla.solve_continuous_lyapunov
@@ -99,6 +105,7 @@ def state_covariance(sys, p: VehicleParams, method: str = "exact") -> np.ndarray
         X = lyap(A, -Bf @ Br.T)
         cross = E @ X
         P = Pff + Prr + cross + cross.T
+        source = Bf @ Bf.T + Br @ Br.T + E @ Bf @ Br.T + Br @ Bf.T @ E.T
     else:
         source = Bf @ Bf.T + Br @ Br.T
         if method == "thesis":
@@ -106,6 +113,12 @@ def state_covariance(sys, p: VehicleParams, method: str = "exact") -> np.ndarray
         elif method == "swapped":
             source = source + E @ Br @ Bf.T + Bf @ Br.T @ E.T
         P = lyap(A, -source)
+    residual = np.linalg.norm(A @ P + P @ A.T + source)
+    size = np.linalg.norm(A) * np.linalg.norm(P) + np.linalg.norm(source)
+    if not residual <= 1e-8 * size:
+        raise ValueError(f"the Lyapunov solution is not accurate (relative residual "
+                         f"{residual / size:.1e}): the system is too badly conditioned")
+    P = P * scale[:, None] * scale[None, :]
     P = 0.5 * (P + P.T)
     return q * P
 
@@ -150,9 +163,14 @@ def frequency_response(sys, f, inputs, outputs=None) -> np.ndarray:
     C = np.asarray(sys.C, float)[out]
     D = np.asarray(sys.D, float)[np.ix_(out, inp)]
     s = 2j * np.pi * np.asarray(f, dtype=float)
-    lam, V = np.linalg.eig(A) if A.size else (np.zeros(0), np.zeros((0, 0)))
     if A.size == 0:
         return np.repeat(D[:, :, None], s.size, axis=2).astype(complex)
+    # Diagonal balancing keeps stiff loops' eigenvectors well conditioned.
+    _, (scale, _) = sla.matrix_balance(A, permute=False, separate=True)
+    A = A * scale[None, :] / scale[:, None]
+    B = B / scale[:, None]
+    C = C * scale[None, :]
+    lam, V = np.linalg.eig(A)
     if np.linalg.cond(V) < 1e8:
         CV = C @ V
         VB = np.linalg.solve(V, B)

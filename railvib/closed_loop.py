@@ -96,6 +96,7 @@ def _renamed(sys, inputs=None, outputs=None, name=None):
 
 def close_loop(plant: control.StateSpace, controller: control.StateSpace,
                actuator: str = "ideal", hp: hydraulic.HydraulicParams | None = None,
+               velocity_coupling: bool = True,
                name: str | None = None) -> control.StateSpace:
     """Closed loop of a vehicle and a chapter-6 controller.
 
@@ -116,6 +117,11 @@ def close_loop(plant: control.StateSpace, controller: control.StateSpace,
         rate.
     hp : HydraulicParams, optional
         Actuator data (Table B.1 defaults).
+    velocity_coupling : bool
+        With hydraulic actuators: feed each actuator its suspension
+        deflection rate (the physical connection, default). ``False`` holds
+        ``ext_vel`` at zero, so the actuator only filters the demand; a
+        diagnostic for section 6.3, not a thesis configuration.
     name : str, optional
         Name of the returned system.
 
@@ -153,6 +159,14 @@ def close_loop(plant: control.StateSpace, controller: control.StateSpace,
     blocks = [plant_r, ctrl]
     for side in ("L", "R"):
         act = hydraulic.closed_loop_actuator(hp, name=f"actuator_{side}")
+        if not velocity_coupling:
+            k = list(act.input_labels).index("force_demand")
+            act = control.ss(act.A, act.B[:, [k]], act.C, act.D[:, [k]],
+                             inputs=["force_demand"], outputs=act.output_labels,
+                             states=act.state_labels, name=act.name)
+            blocks.append(_renamed(act, inputs=[f"u_{side}_demand"],
+                                   outputs=[f"u_{side}"], name=f"actuator_{side}"))
+            continue
         blocks.append(_renamed(act, inputs=[f"u_{side}_demand", f"defl_rate_{side}"],
                                outputs=[f"u_{side}"], name=f"actuator_{side}"))
     return control.interconnect(blocks, inputs=TRACK_INPUTS,

@@ -58,7 +58,7 @@ from .model import vehicle, ACC_OUTPUTS, OUTPUTS, CONTROL_INPUTS, TRACK_INPUTS
 from .params import VehicleParams
 from .track import white_noise_intensity
 
-__all__ = ["LQGDesign", "output_weights", "lqr", "kalman_bucy", "lqg_design", "lqg",
+__all__ = ["LQGDesign", "RiccatiError", "output_weights", "lqr", "kalman_bucy", "lqg_design", "lqg",
            "track_process_noise", "SENSOR_NOISE_RMS", "Q1_DEFAULT", "Q2_DEFAULT",
            "TABLE_6_3_Q1"]
 

@@ -74,3 +74,45 @@ def mode_shapes(p: VehicleParams, n_modes: int = 2, *, ax=None):
 def percent_g(values):
     """Accelerations (m/s^2) in %g."""
     return 100 * np.asarray(values) / GRAVITY
+
+
+def bode(systems: dict, f, *, axes=None, title: str = "", inp=0, out=0):
+    """Magnitude (dB) and phase (deg) of SISO channels against frequency (Hz).
+
+    ``systems`` maps a legend label to a ``control`` LTI system; the channel
+    ``(out, inp)`` of each is drawn. Returns the two axes.
+    """
+    import control
+
+    if axes is None:
+        _, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    w = 2 * np.pi * np.asarray(f, float)
+    for label, sys in systems.items():
+        resp = control.frequency_response(sys, w)
+        h = np.asarray(resp.complex).reshape(sys.noutputs, sys.ninputs, -1)[out, inp]
+        axes[0].semilogx(f, 20 * np.log10(np.abs(h)), label=label)
+        axes[1].semilogx(f, np.degrees(np.unwrap(np.angle(h))), label=label)
+    axes[0].set_ylabel("magnitude (dB)")
+    axes[1].set_ylabel("phase (deg)")
+    axes[1].set_xlabel("frequency (Hz)")
+    axes[0].set_title(title)
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend()
+    return axes
+
+
+def configuration(p: VehicleParams, actuators, sensors, *, ax=None, title: str = ""):
+    """Draw piezo actuators (squares) and sensors (triangles) on the body."""
+    ax = ax or plt.subplots(figsize=(7, 1.4))[1]
+    ax.plot([0, p.body_length], [0, 0], color="0.3", lw=6, solid_capstyle="butt")
+    ax.plot(list(actuators), [0.25] * len(actuators), "s", color="tab:red", ms=7, label="actuator")
+    ax.plot(list(sensors), [-0.25] * len(sensors), "^", color="tab:blue", ms=7, label="sensor")
+    for x in (p.front_position, p.rear_position):
+        ax.plot([x], [-0.55], "o", color="k", ms=9)
+    ax.set_xlim(-0.5, p.body_length + 0.5)
+    ax.set_ylim(-0.9, 0.7)
+    ax.set_yticks([])
+    ax.set_xlabel("x (m)")
+    ax.set_title(title, fontsize=9)
+    return ax

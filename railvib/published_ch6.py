@@ -12,6 +12,15 @@ model reproduces each printed column as labelled); they are wrong only for
 the passive rows (errata E3). Tables 6.2-6.5 print "Center, Left, Right" and
 their values are in that order too.
 
+Known misses: the "with real act." rows of Tables 6.4 and 6.5. The
+deflections agree, the accelerations and forces do not. With the chapter-5
+actuator of :mod:`railvib.hydraulic`, fed by the suspension deflection rate,
+the closed force loop responds to the extension velocity roughly like an
+inerter (about 160 kg) plus a small damper across the suspension. That
+lowers the skyhook loop's body accelerations between 2 and 15 Hz, whereas the
+thesis reports a small increase. For LQG it raises them far more than
+printed. Every entry is still classed ``specified``: nothing was tuned.
+
 Quantity keys (hashable tuples, understood by :func:`compute`):
 
     ("ch6_rms", controller, plant_flexible, actuator, output)
@@ -32,7 +41,18 @@ from .params import VehicleParams
 from .skyhook import skyhook
 from .thesis_data import Published
 
-__all__ = ["PUBLISHED", "compute"]
+__all__ = ["PUBLISHED", "ERRATA_CH6", "compute"]
+
+#: Errata items of chapter 6 (for the errata page).
+ERRATA_CH6 = {
+    "E6.1": "The LQR input weight after (6.35) is printed R = D^T D; expanding "
+            "(6.33) gives R = D^T Q_y D, and with D^T D the cost is indefinite",
+    "E6.2": "The Kalman filter's W (6.39) is (2 pi)^2 Omega v as printed, twice "
+            "the intensity of the RMS analysis (E1); Tables 6.2-6.3 need the "
+            "printed value in the filter",
+    "E6.3": "Typos: (6.30) lists dq1, dq1, dq2, dq2 for dq1, q1, dq2, q2; the "
+            "Riccati equations (6.22)-(6.23) omit the cross weight N",
+}
 
 _OUTPUTS = ["acc_C", "acc_L", "acc_R", "defl_L", "defl_R", "u_L", "u_R"]
 _UNITS = {"acc": "%g", "defl": "mm", "u": "kN"}

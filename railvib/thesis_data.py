@@ -95,7 +95,8 @@ PUBLISHED.append(Published("Section 4.6 step input", "Pulse test", "time delay",
 ERRATA = {
     "E1": "Track white-noise intensity is half of (3.16)'s (2 pi)^2 Omega v",
     "E2": "Table 4.1 rigid right deflection 11.00 mm vs 11.34 mm in Table 6.1",
-    "E3": "Table 6.1 column labels: 'centre, left' hold the left and centre values",
+    "E3": "Table 6.1, passive rows only: the columns printed 'centre, left' hold "
+          "the left and centre values",
     "E4": "Eigenvalue table 'Freq.' is the undamped natural frequency |lambda|/2pi",
     "E5": "Body-bounce eigenvalue inconsistent with the RMS tables",
     "E6": "Pitch sign flips between (4.5)/(4.29) and rows of (4.21)-(4.22)",

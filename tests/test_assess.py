@@ -110,3 +110,17 @@ def test_missing_track_inputs_and_discrete_systems_raise(p):
 def test_display_units():
     shown = assess.to_display({"acc_C": 0.0981, "defl_L": 0.01, "u_L": 2000.0})
     assert shown == pytest.approx({"acc_C": 1.0, "defl_L": 10.0, "u_L": 2.0})
+
+
+def test_stiff_closed_loop_is_balanced_before_the_lyapunov_solve(p):
+    # A hydraulic force loop puts poles near -3e6 rad/s beside body modes near
+    # -1 rad/s (cond(A) ~ 1e20). Unbalanced, the covariance came out 2-3 times
+    # too large; balanced, it agrees with the frequency-domain integral.
+    from railvib import closed_loop, model, skyhook
+    loop = closed_loop.close_loop(model.vehicle(p), skyhook.skyhook(p, 12e4, 4),
+                                  actuator="hydraulic")
+    outs = ["acc_C", "defl_L", "u_L"]
+    cov = assess.rms(loop, p, outs)
+    freq = assess.rms_frequency(loop, p, outs, f_max=2000.0, n_points=2_000_001)
+    for k in outs:
+        assert cov[k] == pytest.approx(freq[k], rel=0.005), k
