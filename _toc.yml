@@ -5,6 +5,8 @@ parts:
     chapters:
       - file: chapters/ch3_assessment
       - file: chapters/ch4_model
+      - file: chapters/ch5_actuators
+      - file: chapters/ch6_active_suspension
   - caption: Reproduction
     chapters:
       - file: chapters/scorecard

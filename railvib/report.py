@@ -22,11 +22,12 @@ def scorecard_frame(rows: list[dict]) -> pd.DataFrame:
                "dev %", "tolerance", "status"]]
 
 
-def side_by_side(rows: list[dict], table: str, decimals: int = 3) -> pd.DataFrame:
+def side_by_side(rows: list[dict], table: str, decimals: int | None = 4) -> pd.DataFrame:
     """One published table with the thesis value and ours in adjacent columns.
 
     Index: the table's rows; columns: (printed column label, "thesis" |
-    "railvib"), in the printed order.
+    "railvib"), in the printed order. Values are rounded to ``decimals``
+    places, or left as they are with ``decimals=None``.
     """
     sel = [r for r in rows if r["table"] == table]
     if not sel:
@@ -40,7 +41,7 @@ def side_by_side(rows: list[dict], table: str, decimals: int = 3) -> pd.DataFram
                                         float("nan")) for i in index]
     df = pd.DataFrame(data, index=index)
     df.columns = pd.MultiIndex.from_tuples(df.columns)
-    return df.round(decimals)
+    return df if decimals is None else df.round(decimals)
 
 
 def status_counts(rows: list[dict]) -> pd.DataFrame:
