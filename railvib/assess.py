@@ -31,7 +31,7 @@ from scipy.signal import lfilter
 from .params import VehicleParams, GRAVITY
 from .track import white_noise_intensity, velocity_psd, random_track, pulse_input
 
-__all__ = ["UnstableSystemError", "state_covariance", "rms", "rms_frequency",
+__all__ = ["UnstableSystemError", "balance", "state_covariance", "rms", "rms_frequency",
            "rms_time", "psd", "track_response", "frequency_response",
            "simulate", "pulse_response", "to_display", "TRACK_INPUTS"]
 
@@ -75,6 +75,34 @@ def _parts(sys, outputs):
     return outputs, A, Bw, C, Dw
 
 
+def _balancing_scale(A: np.ndarray) -> np.ndarray:
+    """Diagonal ``T`` (as a vector) with ``T^-1 A T`` balanced, no permutation."""
+    if A.size == 0:
+        return np.ones(0)
+    _, (scale, _) = sla.matrix_balance(A, permute=False, separate=True)
+    return np.asarray(scale, float)
+
+
+def balance(sys):
+    """``sys`` after the diagonal similarity ``x = T z`` that balances A.
+
+    Input-output behaviour and signal names are unchanged; the states are
+    rescaled, so read them only through the outputs. Stiff loops (a hydraulic
+    actuator's poles near -3e6 rad/s beside body modes near -1 rad/s) need it
+    before any Lyapunov solve or eigen-decomposition; :func:`rms`,
+    :func:`frequency_response` and :func:`simulate` apply it themselves.
+    """
+    import control
+
+    A = np.asarray(sys.A, float)
+    d = _balancing_scale(A)
+    if A.size == 0:
+        return sys
+    return control.ss(A * d[None, :] / d[:, None], np.asarray(sys.B) / d[:, None],
+                      np.asarray(sys.C) * d[None, :], sys.D, inputs=sys.input_labels,
+                      outputs=sys.output_labels, states=sys.state_labels, name=sys.name)
+
+
 def state_covariance(sys, p: VehicleParams, method: str = "exact") -> np.ndarray:
     """Stationary state covariance under the thesis track (m, m/s, ... squared).
 
@@ -90,10 +118,9 @@ def state_covariance(sys, p: VehicleParams, method: str = "exact") -> np.ndarray
     _, A, Bw, _, _ = _parts(sys, outputs=[])
     _check_stable(A)
     q = white_noise_intensity(p)
-    # Work in diagonally balanced coordinates x = T x_b: stiff loops (a
-    # hydraulic actuator's poles near -3e6 rad/s beside body modes near -1)
-    # otherwise make the Lyapunov solution lose every digit.
-    _, (scale, _) = sla.matrix_balance(A, permute=False, separate=True)
+    # Work in balanced coordinates x = T x_b (see balance): on stiff loops the
+    # Lyapunov solution otherwise loses every digit.
+    scale = _balancing_scale(A)
     A = A * scale[None, :] / scale[:, None]
     Bw = Bw / scale[:, None]
     Bf, Br = Bw[:, [0]], Bw[:, [1]]
@@ -165,8 +192,8 @@ def frequency_response(sys, f, inputs, outputs=None) -> np.ndarray:
     s = 2j * np.pi * np.asarray(f, dtype=float)
     if A.size == 0:
         return np.repeat(D[:, :, None], s.size, axis=2).astype(complex)
-    # Diagonal balancing keeps stiff loops' eigenvectors well conditioned.
-    _, (scale, _) = sla.matrix_balance(A, permute=False, separate=True)
+    # Balancing keeps stiff loops' eigenvectors well conditioned.
+    scale = _balancing_scale(A)
     A = A * scale[None, :] / scale[:, None]
     B = B / scale[:, None]
     C = C * scale[None, :]
@@ -219,6 +246,7 @@ class _ModalStepper:
     that long records can be processed in chunks."""
 
     def __init__(self, sys, dt: float):
+        sys = balance(sys)
         A, B = np.asarray(sys.A, float), np.asarray(sys.B, float)
         self.C, self.D = np.asarray(sys.C, float), np.asarray(sys.D, float)
         n, m = B.shape

@@ -24,12 +24,11 @@ bogie down, i.e. extends the actuator, which is the positive force of
 :mod:`railvib.hydraulic`; a positive ``defl_rate_s`` lengthens it.
 
 Numerics: with the actuator the closed loop has poles from -0.1 to
--3e6 rad/s (the lead network of (5.14)), and the Lyapunov equation of
-:func:`railvib.assess.rms` loses all accuracy (condition number of A ~1e18;
-it returned 27 mm instead of 11.0 mm for a deflection). :func:`rms` therefore
-applies a diagonal similarity (``scipy.linalg.matrix_balance``) first,
-which leaves every output unchanged; after balancing the covariance RMS
-agrees with the frequency-domain RMS to 1e-4.
+-3e6 rad/s (the lead network of (5.14)); unbalanced, its Lyapunov equation
+loses all accuracy (condition number of A ~1e18; a deflection came out 27 mm
+instead of 11.0 mm). :mod:`railvib.assess` balances every system first
+(:func:`railvib.assess.balance`), after which the covariance RMS agrees with
+the frequency-domain RMS to 1e-4.
 
 All signals SI. PSD helpers return one-sided spectra in (unit)^2/Hz on the
 given frequency grid (Hz), ready for plotting.
@@ -40,7 +39,6 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
-import scipy.linalg as sla
 import control
 
 from . import assess, hydraulic
@@ -174,19 +172,7 @@ def close_loop(plant: control.StateSpace, controller: control.StateSpace,
                                 + DEMAND_OUTPUTS + RATE_OUTPUTS, name=name)
 
 
-def balance(sys: control.StateSpace) -> control.StateSpace:
-    """Diagonal similarity ``x = T z`` that balances A (no permutation).
-
-    Input-output behaviour and state names are unchanged; the states are
-    rescaled, so read them only through the outputs."""
-    A = np.asarray(sys.A, float)
-    if A.size == 0:
-        return sys
-    _, (scale, _perm) = sla.matrix_balance(A, permute=False, separate=True)
-    d = np.asarray(scale, float)
-    return control.ss(A * d[None, :] / d[:, None], np.asarray(sys.B) / d[:, None],
-                      np.asarray(sys.C) * d[None, :], sys.D, inputs=sys.input_labels,
-                      outputs=sys.output_labels, states=sys.state_labels, name=sys.name)
+balance = assess.balance
 
 
 def is_stable(sys: control.StateSpace) -> bool:
@@ -196,9 +182,9 @@ def is_stable(sys: control.StateSpace) -> bool:
 
 
 def rms(cl: control.StateSpace, p: VehicleParams, outputs=None) -> dict:
-    """Covariance RMS (SI) of a closed loop, after :func:`balance` (see module
-    doc); otherwise as :func:`railvib.assess.rms` (exact delayed track)."""
-    return assess.rms(balance(cl), p, outputs)
+    """Covariance RMS (SI) of a closed loop: :func:`railvib.assess.rms`
+    (exact delayed track; it balances stiff loops itself)."""
+    return assess.rms(cl, p, outputs)
 
 
 def rms_display(cl: control.StateSpace, p: VehicleParams, outputs=None) -> dict:
@@ -291,5 +277,5 @@ def figure_pulse_responses(p: VehicleParams, case: str, duration: float = 5.0,
     """Responses to the 0.3 s track-velocity pulse of Fig 4.3 (the thesis's
     "step responses", Figs 6.5, 6.12, 6.17), ``{curve label: {"t": ...,
     output: array}}``; see :func:`railvib.assess.pulse_response`."""
-    return {label: assess.pulse_response(balance(sys), p, duration, dt)
+    return {label: assess.pulse_response(sys, p, duration, dt)
             for label, sys in _figure_systems(p, case).items()}
