@@ -17,7 +17,8 @@ def scorecard_frame(rows: list[dict]) -> pd.DataFrame:
     if df.empty:
         return df
     df["dev %"] = 100 * df["relative"]
-    df["status"] = [s + (f" ({e})" if e else "") for s, e in zip(df["status"], df["errata"])]
+    df["status"] = [s + (f" ({e})" if isinstance(e, str) and e else "")
+                    for s, e in zip(df["status"], df["errata"])]
     return df[["chapter", "table", "row", "column", "thesis", "reproduced", "unit",
                "dev %", "tolerance", "status"]]
 
