@@ -86,11 +86,11 @@ def vehicle(p: VehicleParams, flexible: bool = True, n_modes: int = 2,
     sensors : sequence of float
         Centre positions of piezo patch sensors; each adds an output ``s_<j>``
         (V) equal to ``(K_s / C_p) sum_r Psi_r(x) q_r`` (5.21).
-    piezo : object
-        Piezo constants, needed when ``actuators`` or ``sensors`` are given:
-        attributes ``moment_constant`` (K_a, N m/V), ``actuator_length`` (m),
-        ``sensor_constant`` (K_s / C_p, V) and ``sensor_length`` (m), as
-        :func:`railvib.piezo.piezo_defaults` provides.
+    piezo : object, optional
+        Piezo constants used with ``actuators`` or ``sensors``: attributes
+        ``moment_constant`` (K_a, N m/V), ``actuator_length`` (m),
+        ``sensor_constant`` (K_s / C_p, V) and ``sensor_length`` (m); by
+        default :func:`railvib.piezo.piezo_defaults`.
 
     Returns
     -------
@@ -119,8 +119,8 @@ def vehicle(p: VehicleParams, flexible: bool = True, n_modes: int = 2,
         raise ValueError("piezo actuators and sensors act on the bending modes "
                          "only: use flexible=True")
     if (actuators or sensors) and piezo is None:
-        raise ValueError("piezo constants are required with actuators or sensors "
-                         "(pass piezo=railvib.piezo.piezo_defaults())")
+        from .piezo import piezo_defaults
+        piezo = piezo_defaults()
     n_act = len(actuators)
     n = 10 + 2 * nm
     idx = {name: i for i, name in enumerate(RIGID_STATES + bending_states(nm))}

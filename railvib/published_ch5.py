@@ -65,6 +65,10 @@ PUBLISHED: list[Published] = [
               ("hydraulic", "phase_margin"), chapter=5),
     Published(_HYD, "Compensated actuator", "closed-loop bandwidth", 230.0, "Hz", 0,
               ("hydraulic", "bandwidth"), chapter=5),
+    # The lag network is "added at 178 Hz" to set the phase margin: the
+    # frequency where the margin is read, the gain crossover of the loop.
+    Published(_HYD, "Compensated actuator", "gain crossover (lag placed at)", 178.0, "Hz", 0,
+              ("hydraulic", "gain_crossover"), chapter=5),
     Published(_CAND, "1st flexible mode", "x", 13.5, "m", 1, ("candidate", 1, 0), chapter=5),
     Published(_CAND, "2nd flexible mode", "x (front)", 7.84, "m", 2, ("candidate", 2, 0),
               chapter=5),
@@ -95,6 +99,7 @@ for _cfg, _texts in _T51_PRINTED.items():
 def _hydraulic() -> dict:
     m = hydraulic.margins()
     return {"gain_margin": m.gain_margin_db, "phase_margin": m.phase_margin_deg,
+            "gain_crossover": m.gain_crossover_hz,
             "bandwidth": hydraulic.closed_loop_bandwidth()}
 
 
@@ -111,16 +116,16 @@ def _table(p: VehicleParams) -> dict:
 def compute(p: VehicleParams, quantity: tuple) -> float:
     """Value of a chapter-5 ``quantity`` (a :attr:`Published.quantity`).
 
-    Keys: ``("hydraulic", "gain_margin" | "phase_margin" | "bandwidth")`` (dB,
-    deg, Hz; independent of ``p``), ``("candidate", mode, k)`` (k-th maximum
+    Keys: ``("hydraulic", "gain_margin" | "phase_margin" | "gain_crossover" |
+    "bandwidth")`` (dB, deg, Hz, Hz; independent of ``p``), ``("candidate", mode, k)`` (k-th maximum
     of |Psi_mode| along the body, m) and ``("table_5_1", config, "h2" |
     "hinf", mode)``. Raises ``KeyError`` for an unknown quantity.
     """
     if not isinstance(p, VehicleParams):
         raise TypeError("p must be a railvib.params.VehicleParams")
     kind, *args = quantity
-    if kind == "hydraulic" and len(args) == 1 and args[0] in ("gain_margin", "phase_margin",
-                                                             "bandwidth"):
+    if kind == "hydraulic" and len(args) == 1 and args[0] in (
+            "gain_margin", "phase_margin", "gain_crossover", "bandwidth"):
         return float(_hydraulic()[args[0]])
     if kind == "candidate" and len(args) == 2:
         mode, k = args
