@@ -50,16 +50,16 @@ The thesis prints neither ``d_p`` nor the sensor's distance ``z_s`` from the
 neutral axis. Table 5.1 fixes only the product ``K_a K_s / C_p`` (see
 :mod:`railvib.placement`, :func:`~railvib.placement.calibrate`): fitted to
 its config-2 H-infinity entry it is :data:`TABLE_5_1_GAIN_PRODUCT`
-(7.20e5 N m). The lever arm is *chosen* as ``d_p = 1.0 m`` (about half the
-height of a car body, stacks on the underframe), and ``z_s`` is then set so
-that the product is reproduced: ``z_s = 4.0e-5 m``. That value is **not
-physically plausible** (it is less than the patch's own half-thickness,
-0.125 mm; a patch on the body's skin would sit about 1 m from the neutral
-axis, giving a sensor constant ~25 000 times larger). No plausible pair
-(``d_p``, ``z_s``) reproduces Table 5.1's absolute level; see the report in
-:mod:`railvib.placement`. The actuator side is kept physical because its
-scale meets the 1000 V limit of the stacks (section 7.3), whereas a sensor
-gain only rescales a measurement.
+(7.20e5 N m). The split between the two is set by chapter 7: with the
+structural-damping weights fitted to Table 7.1's damping ratios, the lever
+arm that gives configuration 3 the RMS voltage of Table 7.2 (283.40 V) is
+``d_p = 0.0794 m`` (:func:`railvib.structural_damping.calibrate`), and ``z_s``
+follows from the product: 0.50 mm. Both are small for stacks and patches on
+a car body whose neutral axis lies about 1 m from its skin (a patch there
+would give a sensor constant about 2000 times larger); no physically
+placed pair reproduces the absolute level of Table 5.1 and Table 7.2
+together. ``piezo_defaults(lever_arm=...)`` gives any other split with the
+same product, for which Table 5.1 is unchanged.
 """
 
 from __future__ import annotations
@@ -131,15 +131,16 @@ class PiezoParams:
         default=-1.15e-2, metadata=_m("Table B.3, voltage constant g31", "V m/N"))
     # --- not in the thesis: CALIBRATED ---
     lever_arm: float = field(
-        default=1.0, metadata=_m(
-            "CALIBRATED (chosen): d_p of (5.18), neutral axis to stack centre; "
-            "about half a car body's height. Table 5.1 fixes only d_p * z_s", "m",
-            calibrated=True))
+        default=0.0794372, metadata=_m(
+            "CALIBRATED (fitted in chapter 7): d_p of (5.18), neutral axis to "
+            "stack centre, set so that configuration 3's RMS voltage A1 is "
+            "Table 7.2's 283.40 V (railvib.structural_damping.calibrate); Table "
+            "5.1 fixes only d_p * z_s", "m", calibrated=True))
     sensor_offset: float = field(
-        default=3.97538e-5, metadata=_m(
+        default=3.97538e-5 / 0.0794372, metadata=_m(
             "CALIBRATED (fitted): z_s, neutral axis to patch mid-plane, set so "
-            "that K_a K_s/C_p = TABLE_5_1_GAIN_PRODUCT with d_p = 1 m; not "
-            "physically plausible (see module docstring)", "m", calibrated=True))
+            "that K_a K_s/C_p = TABLE_5_1_GAIN_PRODUCT for the lever arm above "
+            "(0.50 mm; see module docstring)", "m", calibrated=True))
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):

@@ -61,7 +61,7 @@ def test_calibrated_fields_and_product(pp):
     assert pp.gain_product == pytest.approx(pz.TABLE_5_1_GAIN_PRODUCT, rel=1e-4)
     other = pz.piezo_defaults(lever_arm=1.6)
     assert other.lever_arm == 1.6
-    assert other.moment_constant == pytest.approx(1.6 * pp.moment_constant, rel=1e-12)
+    assert other.moment_constant == pytest.approx(1.6 / pp.lever_arm * pp.moment_constant, rel=1e-12)
     assert other.gain_product == pytest.approx(pp.gain_product, rel=1e-12)
 
 

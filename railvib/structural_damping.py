@@ -1,0 +1,596 @@
+"""Active structural damping with the piezo elements: controller K_1 (section 7.3.1).
+
+Design model G_1 (7.1)-(7.15)
+-----------------------------
+Only the bending modes are modelled, with their coupling to the rigid body
+cut: the secondary suspension forces ``F_L, F_R`` become a disturbance ``d``.
+Configuration 1 keeps both modes (states ``q1_rate, q1, q2_rate, q2``,
+(7.4)); configurations 2-4 only the first (``q1_rate, q1``, (7.9)), since
+their elements sit at the centre, a node of mode 2. The model is
+:func:`railvib.placement.modal_model` with ``suspension_inputs=True``:
+
+    x_f' = A_f x_f + B_f1 V + B_f2 d                            (7.1)
+    y_1  = C_v x_f        (piezo sensor voltages s_j, V)         (7.2)
+    y_f  = C_2 x_f + D_12 V   (regulated accelerations, m/s^2)   (7.3)
+
+with ``B_f1 = K_a Psi / M_v`` at the actuators (7.6), (7.12), (7.14),
+``B_f2 = phi(x_L, x_R) / M_v`` (7.7), (7.11) and ``C_v = (K_s/C_p) Psi`` at
+the sensors (7.8), (7.13), (7.15). (The thesis's text swaps the names of
+B_f1 and B_f2 once; the matrices are unambiguous.) The regulated variables
+are the bending parts of the body acceleration, ``sum_r phi_r(x) q_r''``, at
+x_C, x_L, x_R for configuration 1 (7.16) and at x_C for 2-4 (7.17); the rows
+of ``q_r''`` come from A_f and B_f1, so ``D_12 = phi(x) B_f1`` rows.
+
+Regulator (7.18)-(7.20): reading of the printed tables
+------------------------------------------------------
+The cost is ``y_f' Q_y y_f + V' R_0 V`` with ``R_0 = I`` (1/V^2) and
+``Q_y = diag(1/q_y^2)``. Three ways to turn it into LQR weights are
+implemented (``regulator=``):
+
+* ``"exact"``: the full expansion, as (6.33) does in chapter 6:
+  ``Q = C_2' Q_y C_2``, ``R = R_0 + D_12' Q_y D_12``, ``N = C_2' Q_y D_12``.
+  Minimising the acceleration ``-2 zeta w q' - w^2 q + b V`` with cheap
+  voltage cancels stiffness, so the closed-loop frequency goes *down* as the
+  damping rises; every row of Table 7.1 shows it going *up* (8.47, 9.14,
+  9.95 Hz at damping 0.09, 0.28, 0.38).
+* ``"no_cross"``: the same without N. For one regulated output (configurations
+  2-4) the gain depends only on the ratio of Q to R, so this is the same
+  one-parameter family of controllers as ``"state_only"`` with another q_y
+  labelling each member; its damping is bounded (about 0.384 for
+  configuration 3), just above the printed 0.3800.
+* ``"state_only"`` (default): ``Q = C_2' Q_y C_2``, ``R = R_0``, ``N = 0``,
+  i.e. the regulated acceleration without its direct voltage term and the
+  voltage weighted by R_0 alone, as (7.18) reads literally. With the weight
+  fitted to the damping only, it reproduces every printed eigenvalue and
+  frequency of configurations 2-4 within 1 % and Table 7.2's accelerations
+  within 3 %. With ``"exact"`` fitted the same way, configuration 3 has
+  7.2 Hz instead of 9.95 Hz (erratum E7.1: (7.3)'s D_12 did not enter the
+  design).
+
+The closed loop G + K_1 has two pole pairs near the first bending mode: the
+regulator pair (estimate following the state) and the filter pair (the
+estimation error; -16.2 +/- 55.4i for the one-sensor configurations 2-3 at
+the calibrated lever arm). Table 7.1 is read as the regulator pair
+(:func:`flexible_modes`); it is the one that moves with q_y, as the printed
+rows do between configurations 2 and 3, which share the filter.
+
+Kalman-Bucy filter (7.21)-(7.25)
+--------------------------------
+Process noise: the two suspension forces, intensity ``W = 2.5e-4 I_2`` (7.21)
+(N^2 s as the thesis's d is in N); sensor noise ``V = 1e-18 I`` (V^2 s)
+(7.24)-(7.25). The gain is computed from a rescaled Riccati equation (the raw
+one has entries ~1e-13 and fails its residual check). The controller has the
+``lqgreg`` structure of :mod:`railvib.lqg`: ``x_hat' = A_f x_hat + B_f1 V +
+K_f (y_1 - C_v x_hat)``, ``V = -K_r x_hat``; strictly proper.
+
+Calibration (documented; the thesis prints neither)
+---------------------------------------------------
+* ``q_y`` per configuration: the value for which the closed loop of the full
+  flexible vehicle G with K_1 has the first-mode damping ratio of Table 7.1
+  (:func:`fit_weight`). Configuration 1 has three weights; the left and right
+  ones are taken equal (the performance positions are symmetric) and the
+  pair (centre, sides) is fitted to the damping of both modes.
+* The lever arm d_p of :func:`railvib.piezo.piezo_defaults` (one value for
+  all configurations; the sensor constant follows so that Table 5.1 still
+  holds): fitted so that configuration 3's RMS voltage A1 of Table 7.2 is
+  reproduced (:func:`calibrate`). The regulator depends on ``K_a^2 / q_y^2``
+  only, so at a fixed damping the voltages scale as ``1/K_a``; the filter
+  depends on d_p through the sensor constant (``K_s/C_p ~ 1/d_p``: a smaller
+  d_p raises its signal-to-noise ratio against the fixed V). The damping and
+  the voltage level therefore fix q_y and d_p separately. Result: d_p =
+  0.0794 m, which puts the patch sensor z_s = 0.50 mm from the neutral axis
+  (the d_p = 1 m default of :mod:`railvib.piezo` gives 0.04 mm).
+
+Stored results of :func:`calibrate` for the thesis parameters:
+:data:`LEVER_ARM` and :data:`Q_Y`.
+
+All quantities SI; voltages in V; closed loops built with
+:func:`control.interconnect` from signal names.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from scipy import optimize
+import control
+
+from . import assess, beam, placement
+from .lqg import lqr, kalman_bucy
+from .model import vehicle, OUTPUTS, ACC_OUTPUTS, DEFL_OUTPUTS, TRACK_INPUTS, CONTROL_INPUTS
+from .params import VehicleParams
+from .piezo import PiezoParams, piezo_defaults
+
+__all__ = [
+    "K1Design", "W_DISTURBANCE", "V_SENSOR", "R_0", "REGULATORS", "LEVER_ARM", "Q_Y",
+    "TABLE_7_1_DAMPING", "TABLE_7_2_VOLTAGE_A1_CONFIG3", "VOLTAGE_LIMIT",
+    "calibrated_piezo", "design_model", "structural_damping_design",
+    "structural_damping", "close_k1", "flexible_modes", "fit_weight", "calibrate",
+    "Calibration", "table_7_1", "table_7_2", "figure_psds", "voltage_rms",
+    "renamed_states", "actuator_inputs", "sensor_outputs", "plant",
+]
+
+#: Disturbance (suspension force) intensity of (7.21), N^2 s, on each of F_L, F_R.
+W_DISTURBANCE = 2.5e-4
+#: Sensor noise intensity of (7.24)-(7.25), V^2 s, on each sensor.
+V_SENSOR = 1e-18
+#: Input weight R_0 of (7.18), 1/V^2 on each actuator.
+R_0 = 1.0
+#: Rated voltage of the stacks (section 7.3), V.
+VOLTAGE_LIMIT = 1000.0
+REGULATORS = ("no_cross", "state_only", "exact")
+
+#: Table 7.1, damping ratios used to fit the weights: config -> (mode 1[, mode 2]).
+TABLE_7_1_DAMPING = {1: (0.166, 0.122), 2: (0.0898,), 3: (0.3800,), 4: (0.279,)}
+#: Table 7.2, configuration 3, RMS voltage A1 (V): fixes the lever arm.
+TABLE_7_2_VOLTAGE_A1_CONFIG3 = 283.40
+
+#: CALIBRATED lever arm d_p (m) for chapter 7, result of :func:`calibrate`
+#: for the thesis parameters (Table 7.2, configuration 3, A1 = 283.40 V).
+LEVER_ARM = PiezoParams().lever_arm
+#: CALIBRATED q_y (m/s^2) per configuration (Q_y = 1/q_y^2), result of
+#: :func:`calibrate` with :data:`LEVER_ARM` (Table 7.1 damping ratios);
+#: configuration 1: (centre, left, right).
+Q_Y = {1: (3.016408e-4, 1.820291e-4, 1.820291e-4), 2: (3.065257e-4,),
+       3: (8.204395e-5,), 4: (1.264040e-4,)}
+
+
+def calibrated_piezo(lever_arm: float | None = None) -> PiezoParams:
+    """Piezo constants of chapter 7: :func:`railvib.piezo.piezo_defaults` with
+    the lever arm ``lever_arm`` (m; default :data:`LEVER_ARM`), the sensor
+    constant rescaled so that Table 5.1's K_a K_s / C_p is kept."""
+    return piezo_defaults(LEVER_ARM if lever_arm is None else float(lever_arm))
+
+
+def _check_config(config):
+    if config not in (1, 2, 3, 4):
+        raise ValueError(f"config must be 1, 2, 3 or 4, got {config!r}")
+    return int(config)
+
+
+def _n_modes(config):
+    return 2 if config == 1 else 1
+
+
+def _performance_positions(p, config):
+    if config == 1:
+        return [p.centre_position, p.front_position, p.rear_position]
+    return [p.centre_position]
+
+
+def actuator_inputs(p: VehicleParams, config: int) -> list[str]:
+    """Voltage input names ``V_1..V_m`` of a configuration."""
+    return [f"V_{i + 1}" for i in range(len(placement.configurations()[_check_config(config)].actuators))]
+
+
+def sensor_outputs(p: VehicleParams, config: int) -> list[str]:
+    """Sensor output names ``s_1..s_k`` of a configuration."""
+    return [f"s_{j + 1}" for j in range(len(placement.configurations()[_check_config(config)].sensors))]
+
+
+def design_model(p: VehicleParams, config: int, piezo: PiezoParams | None = None
+                 ) -> control.StateSpace:
+    """G_1 of (7.1)-(7.3) for a configuration of Fig 5.14, as a named StateSpace.
+
+    States ``q1_rate, q1[, q2_rate, q2]`` (m/s, m); inputs ``V_1..V_m`` (V) then
+    ``F_L, F_R`` (suspension forces on the body, N: the disturbance d);
+    outputs ``s_1..s_k`` (sensor voltages, V) then ``yf_C[, yf_L, yf_R]``
+    (bending acceleration at x_C[, x_L, x_R], m/s^2). The ``yf`` rows feed
+    through from the voltages (D_12) and from d (D_22).
+    """
+    config = _check_config(config)
+    piezo = calibrated_piezo() if piezo is None else piezo
+    cfg = placement.configurations()[config]
+    nm = _n_modes(config)
+    g1 = placement.modal_model(p, piezo, cfg.actuators, cfg.sensors, nm,
+                               suspension_inputs=True)
+    A, B, C = (np.asarray(m, float) for m in (g1.A, g1.B, g1.C))
+    rows, drows = [], []
+    for x in _performance_positions(p, config):
+        r = np.zeros(A.shape[1])
+        d = np.zeros(B.shape[1])
+        for k in range(nm):
+            phi = float(beam.mode_shape(k + 1, x, p.body_length))
+            r += phi * A[2 * k]
+            d += phi * B[2 * k]
+        rows.append(r)
+        drows.append(d)
+    names = ["yf_C", "yf_L", "yf_R"][:len(rows)]
+    Cfull = np.vstack([C, np.array(rows)])
+    Dfull = np.vstack([np.zeros((C.shape[0], B.shape[1])), np.array(drows)])
+    return control.ss(A, B, Cfull, Dfull, inputs=list(g1.input_labels),
+                      outputs=list(g1.output_labels) + names,
+                      states=list(g1.state_labels), name="G_1")
+
+
+@dataclass(frozen=True)
+class K1Design:
+    """Everything a K_1 design produced (SI; n design states, m actuators, k sensors).
+
+    controller : named StateSpace, inputs ``s_1..s_k`` (V), outputs
+        ``V_1..V_m`` (V), states ``xhat_q1_rate, ...``.
+    K_r : (m, n) regulator gain, V = -K_r x_f.   X : (n, n) regulator Riccati solution.
+    K_f : (n, k) Kalman gain.   P_f : (n, n) filter Riccati solution.
+    Q, R, N : regulator weights actually used (n x n, m x m, n x m);
+    Q_y : weight on the regulated accelerations, (s^2/m)^2; q_y : the
+    corresponding q_y values (m/s^2).
+    W, V : noise intensities (2 x 2, k x k).  model : :func:`design_model`.
+    config, regulator, piezo : what it was designed for.
+    """
+
+    controller: control.StateSpace
+    K_r: np.ndarray
+    X: np.ndarray
+    K_f: np.ndarray
+    P_f: np.ndarray
+    Q: np.ndarray
+    R: np.ndarray
+    N: np.ndarray
+    Q_y: np.ndarray
+    q_y: tuple
+    W: np.ndarray
+    V: np.ndarray
+    model: control.StateSpace
+    config: int
+    regulator: str
+    piezo: PiezoParams
+
+
+def _q_y_tuple(config, q_y):
+    q = np.atleast_1d(np.asarray(q_y, float))
+    n = 3 if config == 1 else 1
+    if q.size == 2 and config == 1:
+        q = np.array([q[0], q[1], q[1]])
+    if q.size != n:
+        raise ValueError(f"configuration {config} needs {n} q_y values"
+                         f"{' (or 2: centre, sides)' if config == 1 else ''}, got {q_y!r}")
+    if not np.all(np.isfinite(q) & (q > 0)):
+        raise ValueError(f"q_y must be positive and finite, got {q_y!r}")
+    return tuple(float(v) for v in q)
+
+
+def _kalman(A, Bd, Cv, W, V):
+    """Kalman gain with the Riccati equation rescaled (raw entries ~1e-13)."""
+    Qn = Bd @ W @ Bd.T
+    a = float(np.abs(Qn).max())
+    if not a > 0:
+        raise ValueError("the disturbance does not reach the design model")
+    v = float(np.max(np.diag(V)))
+    # P = a Ps; A Ps + Ps A' - Ps (a Cv' V^-1 Cv) Ps + Qn/a = 0
+    Vs = V / v
+    Cs = Cv * math.sqrt(a / v)
+    _, Ps = kalman_bucy(A, Bd, Cs, W / a, Vs)
+    P = a * Ps
+    K = P @ Cv.T @ np.linalg.inv(V)
+    return K, P
+
+
+def structural_damping_design(p: VehicleParams, config: int, q_y=None,
+                              piezo: PiezoParams | None = None,
+                              regulator: str = "state_only", W=None, V=None,
+                              name: str = "K_1") -> K1Design:
+    """Design the structural damping controller K_1 of section 7.3.1.
+
+    Parameters
+    ----------
+    p : VehicleParams
+    config : 1, 2, 3 or 4
+        Placement configuration of Fig 5.14 (:func:`railvib.placement.configurations`).
+    q_y : float or sequence, optional
+        Expected RMS of the regulated accelerations (m/s^2); ``Q_y = 1/q_y^2``
+        (7.19)-(7.20). One value for configurations 2-4; three (centre, left,
+        right) or two (centre, sides) for configuration 1. Default: the
+        calibrated :data:`Q_Y` of the configuration.
+    piezo : PiezoParams, optional
+        Default :func:`calibrated_piezo` (lever arm :data:`LEVER_ARM`).
+    regulator : "state_only" (default), "no_cross" or "exact"
+        How the cost (7.18) becomes LQR weights; see the module docstring.
+    W, V : arrays, optional
+        Noise intensities; default (7.21) and (7.24)-(7.25).
+    name : str
+        Name of the controller system.
+    """
+    if not isinstance(p, VehicleParams):
+        raise TypeError("p must be a railvib.params.VehicleParams")
+    config = _check_config(config)
+    if regulator not in REGULATORS:
+        raise ValueError(f"regulator must be one of {REGULATORS}, got {regulator!r}")
+    piezo = calibrated_piezo() if piezo is None else piezo
+    q = _q_y_tuple(config, Q_Y[config] if q_y is None else q_y)
+    g1 = design_model(p, config, piezo)
+    sens = [o for o in g1.output_labels if o.startswith("s_")]
+    perf = [o for o in g1.output_labels if o.startswith("yf_")]
+    volts = [i for i in g1.input_labels if i.startswith("V_")]
+    m, k = len(volts), len(sens)
+    A = np.asarray(g1.A, float)
+    B = np.asarray(g1.B, float)
+    C = np.asarray(g1.C, float)
+    D = np.asarray(g1.D, float)
+    Bu, Bd = B[:, :m], B[:, m:]
+    Cv = C[:k]
+    C2, D12 = C[k:], D[k:, :m]
+    Qy = np.diag([1.0 / v ** 2 for v in q])
+    Q = C2.T @ Qy @ C2
+    if regulator == "state_only":
+        R = R_0 * np.eye(m)
+        N = np.zeros((A.shape[0], m))
+    else:
+        R = R_0 * np.eye(m) + D12.T @ Qy @ D12
+        N = C2.T @ Qy @ D12 if regulator == "exact" else np.zeros((A.shape[0], m))
+    Q, R = 0.5 * (Q + Q.T), 0.5 * (R + R.T)
+    K_r, X = lqr(A, Bu, Q, R, N)
+    W = W_DISTURBANCE * np.eye(2) if W is None else np.atleast_2d(np.asarray(W, float))
+    V = V_SENSOR * np.eye(k) if V is None else np.atleast_2d(np.asarray(V, float))
+    if W.shape != (2, 2) or V.shape != (k, k):
+        raise ValueError(f"W must be 2x2 and V {k}x{k}, got {W.shape} and {V.shape}")
+    K_f, P_f = _kalman(A, Bd, Cv, W, V)
+    Ak = A - K_f @ Cv - Bu @ K_r
+    ctrl = control.ss(Ak, K_f, -K_r, np.zeros((m, k)), inputs=sens, outputs=volts,
+                      states=[f"xhat_{s}" for s in g1.state_labels], name=name)
+    return K1Design(ctrl, K_r, X, K_f, P_f, Q, R, N, Qy, q, W, V, g1, config,
+                    regulator, piezo)
+
+
+def structural_damping(p: VehicleParams, config: int, q_y=None,
+                       piezo: PiezoParams | None = None, regulator: str = "state_only",
+                       W=None, V=None, name: str = "K_1") -> control.StateSpace:
+    """K_1 of :func:`structural_damping_design` as a named StateSpace:
+    inputs ``s_1..s_k`` (sensor voltages, V), outputs ``V_1..V_m`` (actuator
+    voltages, V); strictly proper.
+
+    >>> from railvib.params import thesis_defaults
+    >>> k = structural_damping(thesis_defaults(), 3)
+    >>> k.input_labels, k.output_labels
+    (['s_1'], ['V_1', 'V_2', 'V_3'])
+    """
+    return structural_damping_design(p, config, q_y, piezo, regulator, W, V, name).controller
+
+
+def plant(p: VehicleParams, config: int, piezo: PiezoParams | None = None
+          ) -> control.StateSpace:
+    """The full flexible vehicle G (two bending modes) with the piezo elements
+    of a configuration: inputs ``u_L, u_R, w_front, w_rear, V_1..V_m``,
+    outputs ``acc_L, acc_C, acc_R, defl_L, defl_R, s_1..s_k``; named ``G``."""
+    config = _check_config(config)
+    piezo = calibrated_piezo() if piezo is None else piezo
+    cfg = placement.configurations()[config]
+    g = vehicle(p, flexible=True, n_modes=2, actuators=cfg.actuators,
+                sensors=cfg.sensors, piezo=piezo)
+    return control.ss(g.A, g.B, g.C, g.D, inputs=g.input_labels, outputs=g.output_labels,
+                      states=g.state_labels, name="G")
+
+
+def renamed_states(sys: control.StateSpace, plant_name: str = "G") -> control.StateSpace:
+    """Closed loop with the plant's states under their own names
+    (``body_vel``, ``q1``, ...) and every other state as ``<system>.<state>``.
+
+    :func:`control.interconnect` names states ``<system>_<state>``; this
+    undoes it for the plant so that mode labelling can find ``q1_rate`` etc.
+    """
+    out = []
+    for s in sys.state_labels:
+        if s.startswith(plant_name + "_"):
+            out.append(s[len(plant_name) + 1:])
+        else:
+            head, _, tail = s.partition("_xhat_")
+            out.append(f"{head}.xhat_{tail}" if tail else s)
+    return control.ss(sys.A, sys.B, sys.C, sys.D, inputs=sys.input_labels,
+                      outputs=sys.output_labels, states=out, name=sys.name)
+
+
+def close_k1(p: VehicleParams, config: int, controller: control.StateSpace | None = None,
+             piezo: PiezoParams | None = None, name: str = "G+K_1") -> control.StateSpace:
+    """G + K_1: the full flexible vehicle with K_1 closed, no suspension control.
+
+    ``controller`` defaults to :func:`structural_damping` with the calibrated
+    weights. Returns a StateSpace with inputs ``w_front, w_rear`` (m/s; the
+    actuator forces u_L, u_R are held at zero) and outputs ``acc_L, acc_C,
+    acc_R`` (m/s^2), ``defl_L, defl_R`` (m), ``V_1..V_m`` (V), ``s_1..s_k``
+    (V); plant states keep their names, controller states are ``K_1.xhat_*``.
+    """
+    G = plant(p, config, piezo)
+    K = structural_damping(p, config, piezo=piezo) if controller is None else controller
+    volts = actuator_inputs(p, config)
+    sens = sensor_outputs(p, config)
+    if sorted(K.output_labels) != sorted(volts) or sorted(K.input_labels) != sorted(sens):
+        raise ValueError(f"controller must map {sens} to {volts}, got "
+                         f"{list(K.input_labels)} -> {list(K.output_labels)}")
+    cl = control.interconnect([G, K], inputs=TRACK_INPUTS, outputs=OUTPUTS + volts + sens,
+                              ignore_inputs=CONTROL_INPUTS, name=name)
+    return renamed_states(cl)
+
+
+def flexible_modes(cl: control.StateSpace, p: VehicleParams, n_modes: int = 2,
+                   estimator: str = "K_1") -> dict:
+    """The closed-loop poles that are the flexible modes (Table 7.1).
+
+    A closed loop with an observer-based controller has, near each bending
+    mode, a *regulator* pole (the estimate follows the state, ``x_hat ~ x``)
+    and possibly a *filter* pole (the estimation error moves). For each mode
+    r the pole returned is, among the complex poles whose plant-state
+    kinetic energy is mostly in ``q<r>_rate``, the one whose controller
+    estimate of ``(q_r_rate, q_r)`` (states ``<estimator>.xhat_q<r>_rate``,
+    ``<estimator>.xhat_q<r>``, if the loop has them) is closest to the
+    plant's own. Returns ``{r: {"eigenvalue", "damping", "frequency"}}``
+    (1/s, -, Hz; frequency = |lambda|/2 pi).
+    """
+    labels = list(cl.state_labels)
+    mass = {"body_vel": p.body_mass, "pitch_rate": p.body_pitch_inertia,
+            "bogie_L_vel": p.bogie_mass, "bogie_R_vel": p.bogie_mass}
+    groups = {}
+    for i, s in enumerate(labels):
+        if s in mass:
+            groups.setdefault("rigid" if s in ("body_vel", "pitch_rate") else "bogie", []).append(
+                (i, mass[s]))
+        elif s.startswith("q") and s.endswith("_rate") and "." not in s:
+            groups.setdefault(s[:-5], []).append((i, p.body_mass))
+    lam, V = np.linalg.eig(np.asarray(cl.A, float))
+    out = {}
+    for r in range(1, n_modes + 1):
+        key = f"q{r}"
+        if key not in groups:
+            continue
+        iq, iqd = labels.index(f"q{r}_rate"), labels.index(f"q{r}")
+        est = [j for j, s in enumerate(labels) if s == f"{estimator}.xhat_q{r}_rate"]
+        estd = [j for j, s in enumerate(labels) if s == f"{estimator}.xhat_q{r}"]
+        best, best_score = None, math.inf
+        for k in np.flatnonzero(lam.imag > 1e-6):
+            v = V[:, k]
+            energy = {g: sum(m * abs(v[i]) ** 2 for i, m in idx) for g, idx in groups.items()}
+            if max(energy, key=energy.get) != key:
+                continue
+            if est:
+                e = np.array([v[est[0]] - v[iq], v[estd[0]] - v[iqd]])
+                ref = np.abs([v[iq], v[iqd] * abs(lam[k])])
+                score = float(np.sqrt(abs(e[0]) ** 2 + abs(e[1] * abs(lam[k])) ** 2)
+                              / np.linalg.norm(ref))
+            else:
+                score = -energy[key] / sum(energy.values())
+            if score < best_score:
+                best, best_score = lam[k], score
+        if best is not None:
+            out[r] = {"eigenvalue": complex(best), "damping": float(-best.real / abs(best)),
+                      "frequency": float(abs(best) / (2 * np.pi))}
+    return out
+
+
+def voltage_rms(cl: control.StateSpace, p: VehicleParams) -> dict:
+    """RMS actuator voltages (V) of a closed loop with outputs ``V_i``."""
+    from .closed_loop import rms as _rms
+    return _rms(cl, p, [o for o in cl.output_labels if o.startswith("V_")])
+
+
+# --- calibration --------------------------------------------------------------
+
+def _damping(p, config, q_y, piezo, regulator):
+    K = structural_damping(p, config, q_y, piezo, regulator)
+    return flexible_modes(close_k1(p, config, K, piezo), p)
+
+
+def fit_weight(p: VehicleParams, config: int, piezo: PiezoParams | None = None,
+               regulator: str = "state_only", target=None) -> tuple:
+    """q_y of a configuration that gives Table 7.1's damping on G + K_1.
+
+    Configurations 2-4: one q_y fitted to the first-mode damping (bracketed
+    root search on log q_y). Configuration 1: (centre, sides) fitted to the
+    damping of both modes (2-D root search), returned as (centre, left,
+    right). ``target`` overrides Table 7.1 (tuple as :data:`TABLE_7_1_DAMPING`).
+    Raises ``ValueError`` if the damping cannot be reached.
+    """
+    config = _check_config(config)
+    piezo = calibrated_piezo() if piezo is None else piezo
+    target = TABLE_7_1_DAMPING[config] if target is None else tuple(target)
+    if config != 1:
+        f = lambda lq: _damping(p, config, 10 ** lq, piezo, regulator)[1]["damping"] - target[0]
+        grid = np.arange(-6.0, 4.01, 0.5)
+        vals = [f(g) for g in grid]
+        for a, b, fa, fb in zip(grid[:-1], grid[1:], vals[:-1], vals[1:]):
+            if fa * fb <= 0:
+                lq = optimize.brentq(f, a, b, xtol=1e-10)
+                return (float(10 ** lq),)
+        raise ValueError(f"damping {target[0]} not reached for configuration {config} "
+                         f"(range {min(vals) + target[0]:.3f}-{max(vals) + target[0]:.3f})")
+
+    def res(z):
+        d = _damping(p, 1, (10 ** z[0], 10 ** z[1]), piezo, regulator)
+        return [d[1]["damping"] - target[0], d[2]["damping"] - target[1]]
+    # coarse grid for a start, then a bounded least-squares solve on log q_y
+    grid = np.arange(-5.0, -1.99, 0.5)
+    start = min(((a, b) for a in grid for b in grid),
+                key=lambda z: float(np.sum(np.square(res(z)))))
+    sol = optimize.least_squares(res, x0=start, bounds=([-8, -8], [2, 2]), xtol=1e-12,
+                                 ftol=1e-12, gtol=1e-12)
+    if np.max(np.abs(res(sol.x))) > 1e-5:
+        raise ValueError(f"configuration 1 weights not found: {sol.message}")
+    c, s = 10 ** sol.x
+    return (float(c), float(s), float(s))
+
+
+class Calibration(dict):
+    """Result of :func:`calibrate`: keys ``lever_arm`` (m) and ``q_y``
+    (config -> tuple, m/s^2)."""
+
+
+def calibrate(p: VehicleParams, regulator: str = "state_only") -> Calibration:
+    """Fit the lever arm to Table 7.2's configuration-3 A1 voltage, with the
+    configuration-3 weight refitted to Table 7.1's damping at every trial
+    lever arm; then fit the other configurations' weights at that lever arm.
+
+    Uses exactly these entries: Table 7.1 damping of every configuration
+    (weights) and Table 7.2 config 3 A1 (lever arm).
+    """
+    def volt(d_p):
+        pz = calibrated_piezo(d_p)
+        q = fit_weight(p, 3, pz, regulator)
+        cl = close_k1(p, 3, structural_damping(p, 3, q, pz, regulator), pz)
+        return voltage_rms(cl, p)["V_1"]
+    # The voltage falls with d_p (~1/d_p at fixed damping): bracket on a log grid.
+    g = lambda ld: math.log(volt(math.exp(ld)) / TABLE_7_2_VOLTAGE_A1_CONFIG3)
+    grid = np.log(np.geomspace(0.02, 1.0, 9))
+    prev = None
+    for ld in grid:
+        try:
+            val = g(ld)
+        except ValueError:
+            prev = None
+            continue
+        if prev is not None and prev[1] * val <= 0:
+            break
+        prev = (ld, val)
+    else:
+        raise ValueError("no lever arm in 0.02-1 m reproduces the Table 7.2 voltage")
+    ld = optimize.brentq(g, prev[0], ld, xtol=1e-6)
+    d_p = math.exp(ld)
+    pz = calibrated_piezo(d_p)
+    return Calibration(lever_arm=d_p,
+                       q_y={c: fit_weight(p, c, pz, regulator) for c in (1, 2, 3, 4)})
+
+
+# --- tables and figures ---------------------------------------------------------
+
+@lru_cache(maxsize=None)
+def _loop(p, config):
+    return close_k1(p, config)
+
+
+def table_7_1(p: VehicleParams) -> dict:
+    """Flexible modes of G + K_1: ``{config: {mode: {eigenvalue, damping,
+    frequency}}}``; configuration 1 lists modes 1 and 2, the others mode 1."""
+    return {c: {r: v for r, v in flexible_modes(_loop(p, c), p).items()
+                if c == 1 or r == 1} for c in (1, 2, 3, 4)}
+
+
+def table_7_2(p: VehicleParams) -> dict:
+    """RMS of G + K_1 per configuration in the table's units: ``acc_*`` (%g),
+    ``defl_*`` (mm), ``V_i`` (V)."""
+    from .closed_loop import rms as _rms
+    out = {}
+    for c in (1, 2, 3, 4):
+        cl = _loop(p, c)
+        names = ACC_OUTPUTS + DEFL_OUTPUTS + actuator_inputs(p, c)
+        out[c] = assess.to_display(_rms(cl, p, names))
+    return out
+
+
+def figure_psds(p: VehicleParams, f, figure: str = "7.3") -> dict:
+    """PSDs behind Figs 7.3-7.6 (one-sided, SI per Hz, on the grid ``f`` in Hz).
+
+    ``"7.3"``, ``"7.4"``, ``"7.5"``: centre, left, right acceleration
+    ((m/s^2)^2/Hz) of the passive flexible vehicle G and of G + K_1 for the
+    four configurations; ``{label: array}``. ``"7.6"``: the actuator voltages
+    of configuration 3 (V^2/Hz), ``{"V_1": ..., "V_2": ..., "V_3": ...}``.
+    """
+    f = np.asarray(f, float)
+    if figure == "7.6":
+        cl = _loop(p, 3)
+        return assess.psd(cl, p, f, actuator_inputs(p, 3))
+    out_name = {"7.3": "acc_C", "7.4": "acc_L", "7.5": "acc_R"}.get(figure)
+    if out_name is None:
+        raise ValueError(f"figure must be '7.3', '7.4', '7.5' or '7.6', got {figure!r}")
+    res = {"G (passive)": assess.psd(vehicle(p, True, 2), p, f, [out_name])[out_name]}
+    for c in (1, 2, 3, 4):
+        res[f"G + K_1 (config. {c})"] = assess.psd(_loop(p, c), p, f, [out_name])[out_name]
+    return res
