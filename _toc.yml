@@ -7,6 +7,7 @@ parts:
       - file: chapters/ch4_model
       - file: chapters/ch5_actuators
       - file: chapters/ch6_active_suspension
+      - file: chapters/ch7_decentralized
   - caption: Reproduction
     chapters:
       - file: chapters/scorecard
