@@ -54,9 +54,13 @@ def _index(labels, names, what):
 def _check_stable(A):
     if A.size == 0:
         return
-    eig = np.linalg.eigvals(A)
+    # Judge on the balanced matrix, against rounding at its scale: a stiff
+    # loop (poles from -0.1 to -1e9 rad/s) is stable, an integrator is not.
+    scale = _balancing_scale(A)
+    Ab = A * scale[None, :] / scale[:, None]
+    eig = np.linalg.eigvals(Ab)
     worst = eig.real.max()
-    if not worst < -1e-9 * max(1.0, np.abs(eig).max()):
+    if not worst < -1e-13 * max(1.0, np.linalg.norm(Ab, 2)):
         raise UnstableSystemError(
             f"system is not asymptotically stable (largest real part of an "
             f"eigenvalue is {worst:.3g} 1/s): no stationary RMS exists")

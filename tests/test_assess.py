@@ -124,3 +124,14 @@ def test_stiff_closed_loop_is_balanced_before_the_lyapunov_solve(p):
     freq = assess.rms_frequency(loop, p, outs, f_max=2000.0, n_points=2_000_001)
     for k in outs:
         assert cov[k] == pytest.approx(freq[k], rel=0.005), k
+
+
+def test_stability_check_accepts_stiff_loops_and_rejects_integrators(p):
+    fast_slow = control.ss([[-1e9, 0, 0], [0, -0.1, 0], [0, 0, -3.0]],
+                           [[0, 1, 1], [0, 1, 0], [0, 0, 1]], [[1, 1, 1]], [[0, 0, 0]],
+                           inputs=["u", "w_front", "w_rear"], outputs=["y"])
+    assert assess.rms(fast_slow, p)["y"] > 0
+    integrator = control.ss([[-1e9, 0], [0, 0.0]], [[0, 1, 1], [0, 1, 0]], [[1, 1]], [[0, 0, 0]],
+                            inputs=["u", "w_front", "w_rear"], outputs=["y"])
+    with pytest.raises(assess.UnstableSystemError):
+        assess.rms(integrator, p)

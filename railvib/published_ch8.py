@@ -1,0 +1,113 @@
+"""Published numbers of thesis chapter 8 (Tables 8.1-8.3) and how to compute them.
+
+Every entry is a closed-loop RMS under the thesis track (exact delayed
+covariance, :func:`railvib.assess.rms`) of the full flexible vehicle with
+the three piezo actuators of configuration 3 and a centralized controller of
+:mod:`railvib.centralized`, in the table's unit (%g, mm, kN, V).
+
+* Table 8.1: H2, constant weights (8.16)-(8.21), gain reading (E8.2).
+* Table 8.2: H2, dynamic input weights (8.25)-(8.27) with the text's
+  k_u1 = 0.0045, k_u2 = 0.001 (E8.3).
+* Table 8.3: H-infinity, the weights of the caption of Fig. 8.17 (the only
+  complete set: k_z1 = 33.33, k_z2 = 50, k_u1 = 0.0016, k_u2 = 0.005; E8.4)
+  and the central controller 1 % above the optimal gamma
+  (:func:`railvib.centralized.hinf_synthesis`).
+
+Tolerance classes: rows "without piezo" / C_1 depend only on printed data
+(``specified``); rows "with piezo" / C_2 depend on the calibrated piezo
+moment constant (lever arm of :func:`railvib.piezo.piezo_defaults`, fitted
+in chapter 7), so the whole row is ``calibrated``. The C_1 row is classed
+``specified`` although the H-infinity controller is not unique: its RMS
+depends on how far above the optimal gamma it is taken, which the thesis
+does not print (at 1.003, 1.01, 1.02, 1.05 times gamma_opt the centre
+acceleration is 0.73, 0.68, 0.60, 0.45 %g).
+
+Quantity keys: ``("ch8_rms", table, with_piezo, output)`` with ``table`` in
+``"8.1", "8.2", "8.3"`` and ``output`` one of ``acc_C, acc_L, acc_R,
+defl_L, defl_R, u_L, u_R, V_1, V_2, V_3``.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from . import centralized
+from .params import VehicleParams
+from .piezo import piezo_defaults
+from .thesis_data import Published
+
+__all__ = ["PUBLISHED", "ERRATA_CH8", "compute"]
+
+ERRATA_CH8 = {
+    "E8.1": "(8.12) prints a zero feedthrough from u to the regulated "
+            "accelerations; the accelerations feed through from the forces and "
+            "voltages, and without that term the H2 design leaves the body at "
+            "4.3 %g (Table 8.1: 0.49)",
+    "E8.2": "Q_y (8.20) and R (8.21) are the gains of the error signals "
+            "(z = Q_y y, z = R u), not the quadratic weights of (8.18); read "
+            "literally the controller barely acts (3.0 %g)",
+    "E8.3": "k_u1 of the H2 dynamic weight is 0.0045 in the text and 0.004 in the "
+            "caption of Fig. 8.6; only 0.0045 reproduces Table 8.2",
+    "E8.4": "H-infinity weights: the text gives k_z1 = 50, k_u1 = 0.0014, "
+            "k_u2 = 0.01 and no k_z2; the caption of Fig. 8.17 gives k_z1 = 33.33, "
+            "k_z2 = 50, k_u1 = 0.0016, k_u2 = 0.005",
+}
+
+_OUTPUTS = ["acc_C", "acc_L", "acc_R", "defl_L", "defl_R", "u_L", "u_R", "V_1", "V_2", "V_3"]
+_LABELS = ["Vert. Acce. centre", "Vert. Acce. left", "Vert. Acce. right",
+           "Susp. Def. left", "Susp. Def. right", "Susp. forces left",
+           "Susp. forces right", "Piezo Actu. Voltages A1", "Piezo Actu. Voltages A2",
+           "Piezo Actu. Voltages A3"]
+_UNITS = {"acc": "%g", "defl": "mm", "u": "kN", "V": "V"}
+
+_TABLES = {
+    "8.1": ("Table 8.1", "E8.2", [
+        ("without piezo", False, [0.36, 0.49, 0.53, 10.55, 11.03, 3.75, 3.90]),
+        ("with piezo", True, [0.36, 0.50, 0.53, 10.47, 10.91, 3.68, 3.83,
+                              65.10, 65.09, 65.09])]),
+    "8.2": ("Table 8.2", "E8.3", [
+        ("without piezo", False, [0.45, 0.61, 0.63, 10.82, 11.35, 3.76, 3.94]),
+        ("with piezo", True, [0.45, 0.65, 0.67, 10.59, 11.00, 3.61, 3.77,
+                              205.13, 211.95, 211.20])]),
+    "8.3": ("Table 8.3", "E8.4", [
+        ("C_1", False, [0.69, 0.83, 0.78, 8.91, 9.54, 3.2, 3.61]),
+        ("C_2", True, [0.57, 0.67, 0.62, 9.59, 9.56, 3.50, 3.78,
+                       100.94, 103.05, 101.26])]),
+}
+
+PUBLISHED: list[Published] = []
+for _key, (_table, _err, _rows) in _TABLES.items():
+    for _row, _piezo, _values in _rows:
+        for _out, _label, _value in zip(_OUTPUTS, _LABELS, _values):
+            # printed decimals: 2 everywhere except Table 8.3's "3.2"
+            _dec = 1 if (_key == "8.3" and _row == "C_1" and _out == "u_L") else 2
+            PUBLISHED.append(Published(
+                _table, _row, _label, _value, _UNITS[_out.split("_")[0]], _dec,
+                ("ch8_rms", _key, _piezo, _out),
+                tolerance="calibrated" if _piezo else "specified",
+                errata=_err, chapter=8))
+
+
+@lru_cache(maxsize=None)
+def _rms(p: VehicleParams, table: str, with_piezo: bool) -> dict:
+    pz = piezo_defaults()
+    if table == "8.1":
+        d = centralized.h2_design(p, centralized.constant_weights(), with_piezo, pz)
+    elif table == "8.2":
+        d = centralized.h2_design(p, centralized.dynamic_weights(), with_piezo, pz)
+    elif table == "8.3":
+        d = centralized.hinf_design(p, centralized.hinf_weights(**centralized.HINF_CAPTION),
+                                    with_piezo, pz)
+    else:
+        raise KeyError(f"unknown chapter-8 table {table!r}")
+    return centralized.loop_rms(p, d)
+
+
+@lru_cache(maxsize=None)
+def compute(p: VehicleParams, quantity: tuple) -> float:
+    """Value of a chapter-8 quantity (see module doc) in its table's unit."""
+    kind, *args = quantity
+    if kind != "ch8_rms" or len(args) != 3:
+        raise KeyError(f"unknown quantity {quantity!r}")
+    table, with_piezo, output = args
+    return _rms(p, table, bool(with_piezo))[output]
