@@ -8,6 +8,7 @@ parts:
       - file: chapters/ch5_actuators
       - file: chapters/ch6_active_suspension
       - file: chapters/ch7_decentralized
+      - file: chapters/ch8_centralized
   - caption: Reproduction
     chapters:
       - file: chapters/scorecard

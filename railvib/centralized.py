@@ -255,14 +255,16 @@ def dynamic_weights(k_u1: float = H2_DYNAMIC_TEXT["k_u1"],
                    label=f"H2 dynamic (k_u1={k_u1:g}, k_u2={k_u2:g})")
 
 
-def hinf_weights(k_z1: float = HINF_TEXT["k_z1"], k_z2: float = HINF_TEXT["k_z2"],
-                 k_u1: float = HINF_TEXT["k_u1"], k_u2: float = HINF_TEXT["k_u2"],
+def hinf_weights(k_z1: float = HINF_CAPTION["k_z1"], k_z2: float = HINF_CAPTION["k_z2"],
+                 k_u1: float = HINF_CAPTION["k_u1"], k_u2: float = HINF_CAPTION["k_u2"],
                  W: float = W_TRACK, V: float = V_SENSOR) -> Weights:
     """Weights of section 8.4.1 (H-infinity), (8.33)-(8.37).
 
     ``W_y = diag(W_z1, W_z1, W_z1, k_z2, k_z2)`` with W_z1 of (8.35) (xi_1c =
     0.7 over xi_1d = 0.3 at 8.45 Hz: a gain peak of 7/3 at the first bending
-    mode); ``W_u`` as (8.36)-(8.37) with xi_2a = 0.4.
+    mode); ``W_u`` as (8.36)-(8.37) with xi_2a = 0.4. The default gains are
+    the caption of Fig. 8.17 (:data:`HINF_CAPTION`), the only complete set;
+    the text's (:data:`HINF_TEXT`) lacks k_z2 (erratum E8.4).
     """
     wz1 = second_order_weight(k_z1, 0.7, _F1, 0.3, _F1)
     return Weights((wz1, wz1, wz1, float(k_z2), float(k_z2)), _wu(k_u1, k_u2, 0.4),

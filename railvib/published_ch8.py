@@ -96,7 +96,7 @@ def _rms(p: VehicleParams, table: str, with_piezo: bool) -> dict:
     elif table == "8.2":
         d = centralized.h2_design(p, centralized.dynamic_weights(), with_piezo, pz)
     elif table == "8.3":
-        d = centralized.hinf_design(p, centralized.hinf_weights(**centralized.HINF_CAPTION),
+        d = centralized.hinf_design(p, centralized.hinf_weights(),
                                     with_piezo, pz)
     else:
         raise KeyError(f"unknown chapter-8 table {table!r}")
