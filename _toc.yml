@@ -9,6 +9,7 @@ parts:
       - file: chapters/ch6_active_suspension
       - file: chapters/ch7_decentralized
       - file: chapters/ch8_centralized
+      - file: chapters/ch9_conclusions
   - caption: Reproduction
     chapters:
       - file: chapters/scorecard

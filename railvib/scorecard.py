@@ -23,7 +23,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import assess, model, published_ch5, published_ch6, published_ch7, published_ch8
+from . import assess, model, published_ch5, published_ch6, published_ch7, published_ch8, published_ch9
 from .params import VehicleParams, thesis_defaults
 from .thesis_data import ERRATA as _ERRATA_PASSIVE, PUBLISHED, Published
 
@@ -76,7 +76,8 @@ SOURCES = [(PUBLISHED, compute_passive),
            (published_ch5.PUBLISHED, published_ch5.compute),
            (published_ch6.PUBLISHED, published_ch6.compute),
            (published_ch7.PUBLISHED, published_ch7.compute),
-           (published_ch8.PUBLISHED, published_ch8.compute)]
+           (published_ch8.PUBLISHED, published_ch8.compute),
+           (published_ch9.PUBLISHED, published_ch9.compute)]
 
 #: Every errata item cited by a scorecard entry: id -> one-line title.
 ERRATA = {**_ERRATA_PASSIVE, **published_ch5.ERRATA_CH5, **published_ch6.ERRATA_CH6,

@@ -1,0 +1,77 @@
+"""Chapter 9's summary table and how railvib computes it.
+
+Table 9.1 gives the improvement in ride quality of six strategies over the
+passive flexible vehicle, ``100 (1 - a / a_passive)`` for the RMS
+acceleration ``a`` at the centre, above the front and above the rear bogie.
+Its numbers follow from the thesis's own tables (Tables 7.3, 7.5, 8.1, 8.2,
+8.3 and the passive row 3.04/3.04/3.75 %g); here each is recomputed from our
+reproduction of those loops:
+
+* D_1 = K_1 + K_sky and D_2 = K_1 + K_rLQG, configuration 3
+  (:func:`railvib.decentralized.loop_rms`);
+* H2 with constant and with dynamic weights, and H-infinity (C_2), all with
+  the piezo inputs (:mod:`railvib.centralized`).
+
+Every strategy uses the calibrated piezo constants, so the entries are
+``calibrated`` (10 %). The MPC row is not computed (chapter 8).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from . import assess, centralized, decentralized, model
+from .params import VehicleParams
+from .thesis_data import Published
+
+__all__ = ["PUBLISHED", "compute", "STRATEGIES", "strategy_accelerations", "improvement"]
+
+_T91 = "Table 9.1"
+_OUTPUTS = (("Center (%)", "acc_C"), ("Left (%)", "acc_L"), ("Right (%)", "acc_R"))
+
+#: Printed rows (strategy label, (centre, left, right) in per cent).
+STRATEGIES = {
+    "D_1": (51.97, 51.32, 61.07),
+    "D_2": (87.83, 82.89, 85.33),
+    "H_2 cons. weights": (88.16, 83.55, 85.87),
+    "H_2 dyn. weights": (85.20, 78.62, 82.13),
+    "H_inf": (81.25, 77.96, 83.47),
+}
+
+PUBLISHED: list[Published] = [
+    Published(_T91, row, column, value, "%", 2, ("improvement", row, out),
+              tolerance="calibrated", chapter=9)
+    for row, values in STRATEGIES.items()
+    for (column, out), value in zip(_OUTPUTS, values)]
+
+
+@lru_cache(maxsize=None)
+def strategy_accelerations(p: VehicleParams, strategy: str) -> dict:
+    """RMS body accelerations (%g) of a strategy's closed loop."""
+    if strategy == "passive":
+        return assess.to_display(assess.rms(model.vehicle(p), p, model.ACC_OUTPUTS))
+    if strategy == "D_1":
+        return decentralized.loop_rms(p, 3, "sky")
+    if strategy == "D_2":
+        return decentralized.loop_rms(p, 3, "rLQG")
+    if strategy == "H_2 cons. weights":
+        return centralized.table_8_1(p)["with piezo"]
+    if strategy == "H_2 dyn. weights":
+        return centralized.table_8_2(p)["with piezo"]
+    if strategy == "H_inf":
+        return centralized.table_8_3(p)["C_2"]
+    raise KeyError(f"unknown strategy {strategy!r}")
+
+
+def improvement(p: VehicleParams, strategy: str, output: str) -> float:
+    """``100 (1 - a / a_passive)`` for the acceleration ``output`` (%)."""
+    passive = strategy_accelerations(p, "passive")[output]
+    return 100.0 * (1.0 - strategy_accelerations(p, strategy)[output] / passive)
+
+
+def compute(p: VehicleParams, quantity: tuple) -> float:
+    """Value of a chapter-9 quantity ``("improvement", strategy, output)``."""
+    kind, *args = quantity
+    if kind != "improvement" or len(args) != 2:
+        raise KeyError(f"unknown quantity {quantity!r}")
+    return improvement(p, *args)
