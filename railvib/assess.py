@@ -29,6 +29,7 @@ import scipy.linalg as sla
 from scipy.signal import lfilter
 
 from .params import VehicleParams, GRAVITY
+from .signals import indices
 from .track import white_noise_intensity, velocity_psd, random_track, pulse_input
 
 __all__ = ["UnstableSystemError", "balance", "state_covariance", "rms", "rms_frequency",
@@ -41,14 +42,6 @@ COVARIANCE_METHODS = ("exact", "thesis", "independent", "swapped")
 
 class UnstableSystemError(ValueError):
     """Raised when a stationary RMS is asked of a system that is not stable."""
-
-
-def _index(labels, names, what):
-    lookup = {name: i for i, name in enumerate(labels)}
-    missing = [n for n in names if n not in lookup]
-    if missing:
-        raise KeyError(f"{what} {missing} not found; available: {list(labels)}")
-    return [lookup[n] for n in names]
 
 
 def _check_stable(A):
@@ -70,8 +63,8 @@ def _parts(sys, outputs):
     if getattr(sys, "dt", 0) not in (0, None):
         raise ValueError("a continuous-time system is required (sys.dt must be 0)")
     outputs = list(sys.output_labels) if outputs is None else list(outputs)
-    out = _index(sys.output_labels, outputs, "outputs")
-    w = _index(sys.input_labels, TRACK_INPUTS, "track inputs")
+    out = indices(sys.output_labels, outputs, "outputs")
+    w = indices(sys.input_labels, TRACK_INPUTS, "track inputs")
     A = np.asarray(sys.A, float)
     Bw = np.asarray(sys.B, float)[:, w]
     C = np.asarray(sys.C, float)[out]
@@ -187,8 +180,8 @@ def frequency_response(sys, f, inputs, outputs=None) -> np.ndarray:
     a direct solve per frequency when A is badly conditioned for it.
     """
     outputs = list(sys.output_labels) if outputs is None else list(outputs)
-    out = _index(sys.output_labels, outputs, "outputs")
-    inp = _index(sys.input_labels, inputs, "inputs")
+    out = indices(sys.output_labels, outputs, "outputs")
+    inp = indices(sys.input_labels, inputs, "inputs")
     A = np.asarray(sys.A, float)
     B = np.asarray(sys.B, float)[:, inp]
     C = np.asarray(sys.C, float)[out]
@@ -345,7 +338,7 @@ def rms_time(sys, p: VehicleParams, outputs=None, duration: float = 1000.0,
     """
     outputs, A, *_ = _parts(sys, outputs)
     _check_stable(A)
-    out = _index(sys.output_labels, outputs, "outputs")
+    out = indices(sys.output_labels, outputs, "outputs")
     t, wf, wr, _ = random_track(p, duration + settle, dt, seed)
     stepper = _ModalStepper(sys, dt)
     if not stepper.ok:

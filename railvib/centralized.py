@@ -83,7 +83,7 @@ from . import assess, placement
 from .lqg import lqr, kalman_bucy
 from .model import vehicle, ACC_OUTPUTS, DEFL_OUTPUTS, OUTPUTS, CONTROL_INPUTS, TRACK_INPUTS
 from .params import VehicleParams
-from .piezo import PiezoParams, piezo_defaults
+from .piezo import PiezoParams, piezo_defaults, resolve
 
 __all__ = [
     "PIEZO_INPUTS", "MEASUREMENTS", "NOISE_INPUTS", "DISTURBANCE_INPUTS",
@@ -276,12 +276,7 @@ def hinf_weights(k_z1: float = HINF_CAPTION["k_z1"], k_z2: float = HINF_CAPTION[
 # Plants
 # ---------------------------------------------------------------------------
 
-def _piezo(piezo):
-    if piezo is None:
-        return piezo_defaults()
-    if not isinstance(piezo, PiezoParams):
-        raise TypeError("piezo must be a railvib.piezo.PiezoParams or None")
-    return piezo
+_piezo = resolve      # given constants, or the calibrated defaults
 
 
 def design_vehicle(p: VehicleParams, piezo: PiezoParams | None = None,

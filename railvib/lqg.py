@@ -57,6 +57,7 @@ import control
 from .model import vehicle, ACC_OUTPUTS, OUTPUTS, CONTROL_INPUTS, TRACK_INPUTS
 from .params import VehicleParams
 from .track import white_noise_intensity
+from .signals import input_indices, output_indices
 
 __all__ = ["LQGDesign", "RiccatiError", "output_weights", "lqr", "kalman_bucy", "lqg_design", "lqg",
            "track_process_noise", "SENSOR_NOISE_RMS", "Q1_DEFAULT", "Q2_DEFAULT",
@@ -104,22 +105,6 @@ class LQGDesign:
     model: control.StateSpace
 
 
-def _rows(sys, names):
-    labels = list(sys.output_labels)
-    missing = [n for n in names if n not in labels]
-    if missing:
-        raise KeyError(f"outputs {missing} not in the model; it has {labels}")
-    return [labels.index(n) for n in names]
-
-
-def _cols(sys, names):
-    labels = list(sys.input_labels)
-    missing = [n for n in names if n not in labels]
-    if missing:
-        raise KeyError(f"inputs {missing} not in the model; it has {labels}")
-    return [labels.index(n) for n in names]
-
-
 def output_weights(sys: control.StateSpace, q_1: float, q_2: float):
     """Q, R, N of (6.35) for the regulated outputs (6.32) of a vehicle model.
 
@@ -129,8 +114,8 @@ def output_weights(sys: control.StateSpace, q_1: float, q_2: float):
     for name, v in (("q_1", q_1), ("q_2", q_2)):
         if not (math.isfinite(v) and v > 0):
             raise ValueError(f"{name} must be positive and finite, got {v!r}")
-    out = _rows(sys, OUTPUTS)
-    u = _cols(sys, CONTROL_INPUTS)
+    out = output_indices(sys, OUTPUTS)
+    u = input_indices(sys, CONTROL_INPUTS)
     C = np.asarray(sys.C, float)[out]
     D = np.asarray(sys.D, float)[np.ix_(out, u)]
     Qy = np.diag([q_1] * 3 + [q_2] * 2)
@@ -229,10 +214,10 @@ def lqg_design(p: VehicleParams, q_1: float = Q1_DEFAULT, q_2: float = Q2_DEFAUL
         raise ValueError(f"W must be 2x2 and V 3x3, got {W.shape} and {V.shape}")
     Q, R, N, Qy = output_weights(model, q_1, q_2)
     A = np.asarray(model.A, float)
-    iu, iw = _cols(model, CONTROL_INPUTS), _cols(model, TRACK_INPUTS)
+    iu, iw = input_indices(model, CONTROL_INPUTS), input_indices(model, TRACK_INPUTS)
     B = np.asarray(model.B, float)[:, iu]
     Bw = np.asarray(model.B, float)[:, iw]
-    m = _rows(model, ACC_OUTPUTS)
+    m = output_indices(model, ACC_OUTPUTS)
     Cm = np.asarray(model.C, float)[m]
     Dm = np.asarray(model.D, float)[np.ix_(m, iu)]
     if np.any(np.asarray(model.D, float)[np.ix_(m, iw)] != 0):

@@ -68,7 +68,7 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 
-__all__ = ["PiezoParams", "piezo_defaults", "TABLE_5_1_GAIN_PRODUCT",
+__all__ = ["PiezoParams", "piezo_defaults", "resolve", "TABLE_5_1_GAIN_PRODUCT",
            "CALIBRATED_FIELDS"]
 
 #: Product K_a * (K_s / C_p) (N m) that reproduces Table 5.1, fitted to its
@@ -242,6 +242,16 @@ class PiezoParams:
     def gain_product(self) -> float:
         """K_a K_s / C_p (N m), the only combination Table 5.1 depends on."""
         return self.moment_constant * self.sensor_constant
+
+
+def resolve(piezo: "PiezoParams | None" = None) -> "PiezoParams":
+    """``piezo`` itself, or the calibrated defaults when it is None; raises
+    ``TypeError`` for anything else."""
+    if piezo is None:
+        return piezo_defaults()
+    if not isinstance(piezo, PiezoParams):
+        raise TypeError("piezo must be a railvib.piezo.PiezoParams or None")
+    return piezo
 
 
 def piezo_defaults(lever_arm: float | None = None) -> PiezoParams:

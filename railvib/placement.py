@@ -90,7 +90,7 @@ from scipy import integrate, optimize
 
 from . import beam
 from .params import VehicleParams
-from .piezo import PiezoParams, piezo_defaults
+from .piezo import PiezoParams, piezo_defaults, resolve
 
 __all__ = [
     "THESIS_TABLE_5_1", "THESIS_CANDIDATES", "CENTRE_SPACING",
@@ -128,12 +128,7 @@ def _check_vehicle(p):
         raise TypeError("p must be a railvib.params.VehicleParams")
 
 
-def _piezo(piezo):
-    if piezo is None:
-        return piezo_defaults()
-    if not isinstance(piezo, PiezoParams):
-        raise TypeError("piezo must be a railvib.piezo.PiezoParams or None")
-    return piezo
+_piezo = resolve      # given constants, or the calibrated defaults
 
 
 def _n_modes(n_modes):
