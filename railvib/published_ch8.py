@@ -1,9 +1,10 @@
-"""Published numbers of thesis chapter 8 (Tables 8.1-8.3) and how to compute them.
+"""Published numbers of thesis chapter 8 (Tables 8.1-8.4) and how to compute them.
 
 Every entry is a closed-loop RMS under the thesis track (exact delayed
-covariance, :func:`railvib.assess.rms`) of the full flexible vehicle with
-the three piezo actuators of configuration 3 and a centralized controller of
-:mod:`railvib.centralized`, in the table's unit (%g, mm, kN, V).
+covariance, :func:`railvib.assess.rms`; for Table 8.4 its sampled analogue)
+of the full flexible vehicle with the three piezo actuators of
+configuration 3 and a centralized controller, in the table's unit (%g, mm,
+kN, V).
 
 * Table 8.1: H2, constant weights (8.16)-(8.21), gain reading (E8.2).
 * Table 8.2: H2, dynamic input weights (8.25)-(8.27) with the text's
@@ -12,6 +13,23 @@ the three piezo actuators of configuration 3 and a centralized controller of
   complete set: k_z1 = 33.33, k_z2 = 50, k_u1 = 0.0016, k_u2 = 0.005; E8.4)
   and the central controller 1 % above the optimal gamma
   (:func:`railvib.centralized.hinf_synthesis`).
+* Table 8.4: the mixed H2/H-infinity MPC of section 8.5 (:mod:`railvib.mpc`)
+  with the printed tuning (gamma^2 = 1000, r_1 = 1e-8, r_2 = 1e-7, q_1 =
+  1/0.15^2, q_2 = 1/0.02^2, Ts = 1 ms), evaluated as the fixed gain of one
+  LMI solve (:func:`railvib.mpc.fixed_gain`) by the exact delayed covariance
+  of the sampled loop (:func:`railvib.mpc.loop_rms`). This stands for the
+  receding-horizon law because the LMI's gain is the same at every state to
+  solver tolerance (median relative change 1e-3; receding-horizon runs of
+  0.2 s at every sample and 10 s every 20 samples give RMS within 0.5 % of
+  the fixed gain's); the disturbance bound w-bar, not printed, does not
+  enter the gain at all (exact homogeneity, :mod:`railvib.mpc`), so nothing
+  is calibrated beyond the piezo constants. E8.5: state dimension.
+  Without piezo the deflections and forces miss (+18 to +62 %); with
+  piezo every printed value lies inside the 5-95 % range of the RMS of
+  5-10 s time-domain records of this loop (300 seeds), and the "without
+  piezo" left deflection (5.65 mm) and force (2.40 kN) lie below the 1st
+  percentile even of 5 s records, so record length alone does not explain
+  that row.
 
 Tolerance classes: rows "without piezo" / C_1 depend only on printed data
 (``specified``); rows "with piezo" / C_2 depend on the calibrated piezo
@@ -23,7 +41,7 @@ does not print (at 1.003, 1.01, 1.02, 1.05 times gamma_opt the centre
 acceleration is 0.73, 0.68, 0.60, 0.45 %g).
 
 Quantity keys: ``("ch8_rms", table, with_piezo, output)`` with ``table`` in
-``"8.1", "8.2", "8.3"`` and ``output`` one of ``acc_C, acc_L, acc_R,
+``"8.1", "8.2", "8.3", "8.4"`` and ``output`` one of ``acc_C, acc_L, acc_R,
 defl_L, defl_R, u_L, u_R, V_1, V_2, V_3``.
 """
 
@@ -31,7 +49,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from . import centralized
+from . import centralized, mpc
 from .params import VehicleParams
 from .piezo import piezo_defaults
 from .thesis_data import Published
@@ -51,6 +69,11 @@ ERRATA_CH8 = {
     "E8.4": "H-infinity weights: the text gives k_z1 = 50, k_u1 = 0.0014, "
             "k_u2 = 0.01 and no k_z2; the caption of Fig. 8.17 gives k_z1 = 33.33, "
             "k_z2 = 50, k_u1 = 0.0016, k_u2 = 0.005",
+    "E8.5": "the MPC model is said to have 12 states 'as the flexible model of "
+            "chapter 5' (and x0 (8.53) has 12 entries), but that model has 16 in "
+            "the thesis's own count ((4.59): A_r 12x12, A_f 4x4); the 14-state "
+            "model of the rest of chapter 8 is used (one mode, 12 states here, "
+            "changes Table 8.4 by < 0.2 %)",
 }
 
 _OUTPUTS = ["acc_C", "acc_L", "acc_R", "defl_L", "defl_R", "u_L", "u_R", "V_1", "V_2", "V_3"]
@@ -73,14 +96,22 @@ _TABLES = {
         ("C_1", False, [0.69, 0.83, 0.78, 8.91, 9.54, 3.2, 3.61]),
         ("C_2", True, [0.57, 0.67, 0.62, 9.59, 9.56, 3.50, 3.78,
                        100.94, 103.05, 101.26])]),
+    "8.4": ("Table 8.4", "E8.5", [
+        ("without piezo", False, [0.48, 0.65, 0.68, 5.65, 7.71, 2.40, 3.0]),
+        ("with piezo", True, [0.45, 0.69, 0.69, 8.36, 7.88, 3.08, 2.98,
+                              107.1, 107, 107])]),
 }
+
+#: Printed decimals that differ from 2: (table, row, output) -> decimals.
+_DECIMALS = {("8.3", "C_1", "u_L"): 1, ("8.4", "without piezo", "u_R"): 1,
+             ("8.4", "with piezo", "V_1"): 1, ("8.4", "with piezo", "V_2"): 0,
+             ("8.4", "with piezo", "V_3"): 0}
 
 PUBLISHED: list[Published] = []
 for _key, (_table, _err, _rows) in _TABLES.items():
     for _row, _piezo, _values in _rows:
         for _out, _label, _value in zip(_OUTPUTS, _LABELS, _values):
-            # printed decimals: 2 everywhere except Table 8.3's "3.2"
-            _dec = 1 if (_key == "8.3" and _row == "C_1" and _out == "u_L") else 2
+            _dec = _DECIMALS.get((_key, _row, _out), 2)
             PUBLISHED.append(Published(
                 _table, _row, _label, _value, _UNITS[_out.split("_")[0]], _dec,
                 ("ch8_rms", _key, _piezo, _out),
@@ -98,6 +129,8 @@ def _rms(p: VehicleParams, table: str, with_piezo: bool) -> dict:
     elif table == "8.3":
         d = centralized.hinf_design(p, centralized.hinf_weights(),
                                     with_piezo, pz)
+    elif table == "8.4":
+        return mpc.table_8_4(p, pz)["with piezo" if with_piezo else "without piezo"]
     else:
         raise KeyError(f"unknown chapter-8 table {table!r}")
     return centralized.loop_rms(p, d)

@@ -9,18 +9,19 @@ reproduction of those loops:
 
 * D_1 = K_1 + K_sky and D_2 = K_1 + K_rLQG, configuration 3
   (:func:`railvib.decentralized.loop_rms`);
-* H2 with constant and with dynamic weights, and H-infinity (C_2), all with
-  the piezo inputs (:mod:`railvib.centralized`).
+* H2 with constant and with dynamic weights, H-infinity (C_2) and the MPC
+  (fixed-gain reading of Table 8.4), all with the piezo inputs
+  (:mod:`railvib.centralized`, :mod:`railvib.mpc`).
 
 Every strategy uses the calibrated piezo constants, so the entries are
-``calibrated`` (10 %). The MPC row is not computed (chapter 8).
+``calibrated`` (10 %).
 """
 
 from __future__ import annotations
 
 from functools import lru_cache
 
-from . import assess, centralized, decentralized, model
+from . import assess, decentralized, model, published_ch8
 from .params import VehicleParams
 from .thesis_data import Published
 
@@ -36,7 +37,12 @@ STRATEGIES = {
     "H_2 cons. weights": (88.16, 83.55, 85.87),
     "H_2 dyn. weights": (85.20, 78.62, 82.13),
     "H_inf": (81.25, 77.96, 83.47),
+    "MPC": (85.20, 77.30, 81.60),
 }
+
+#: Chapter-8 table behind each centralized strategy (its "with piezo" row).
+_CENTRALIZED = {"H_2 cons. weights": "8.1", "H_2 dyn. weights": "8.2", "H_inf": "8.3",
+                "MPC": "8.4"}
 
 PUBLISHED: list[Published] = [
     Published(_T91, row, column, value, "%", 2, ("improvement", row, out),
@@ -54,12 +60,10 @@ def strategy_accelerations(p: VehicleParams, strategy: str) -> dict:
         return decentralized.loop_rms(p, 3, "sky")
     if strategy == "D_2":
         return decentralized.loop_rms(p, 3, "rLQG")
-    if strategy == "H_2 cons. weights":
-        return centralized.table_8_1(p)["with piezo"]
-    if strategy == "H_2 dyn. weights":
-        return centralized.table_8_2(p)["with piezo"]
-    if strategy == "H_inf":
-        return centralized.table_8_3(p)["C_2"]
+    if strategy in _CENTRALIZED:
+        # the same (cached) loops as the chapter-8 scorecard entries
+        return {out: published_ch8.compute(p, ("ch8_rms", _CENTRALIZED[strategy], True, out))
+                for out in model.ACC_OUTPUTS}
     raise KeyError(f"unknown strategy {strategy!r}")
 
 

@@ -130,7 +130,7 @@ def test_table_8_2_accelerations(p):
 
 
 def test_published_entries_are_well_formed():
-    assert len(PUBLISHED) == 51
+    assert len(PUBLISHED) == 68
     assert all(e.chapter == 8 for e in PUBLISHED)
     assert all(e.errata in ERRATA_CH8 for e in PUBLISHED)
     assert {e.tolerance for e in PUBLISHED if "piezo" == e.row[-5:] and e.row.startswith("with ")} \

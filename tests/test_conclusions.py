@@ -22,6 +22,7 @@ SOURCES = {  # Table 9.1 row -> where the thesis printed its accelerations
     "H_2 cons. weights": (CH8, "Table 8.1", "with piezo"),
     "H_2 dyn. weights": (CH8, "Table 8.2", "with piezo"),
     "H_inf": (CH8, "Table 8.3", "C_2"),
+    "MPC": (CH8, "Table 8.4", "with piezo"),
 }
 
 
@@ -37,10 +38,10 @@ def test_table_9_1_is_the_improvement_over_the_passive_vehicle(strategy):
 
 def test_reproduced_improvements_within_their_class():
     rows = scorecard.entries(chapters=[9])
-    assert len(rows) == 15
+    assert len(rows) == 18
     assert all(r["status"] == "ok" for r in rows), [r for r in rows if r["status"] != "ok"]
 
 
 def test_unknown_strategy_raises(p):
     with pytest.raises(KeyError):
-        published_ch9.strategy_accelerations(p, "MPC")
+        published_ch9.strategy_accelerations(p, "fuzzy logic")
