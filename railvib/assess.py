@@ -32,7 +32,7 @@ from .params import VehicleParams, GRAVITY
 from .signals import indices
 from .track import white_noise_intensity, velocity_psd, random_track, pulse_input
 
-__all__ = ["UnstableSystemError", "balance", "state_covariance", "rms", "rms_frequency",
+__all__ = ["UnstableSystemError", "balance", "modal_recursion", "state_covariance", "rms", "rms_frequency",
            "rms_time", "psd", "track_response", "frequency_response",
            "simulate", "pulse_response", "to_display", "TRACK_INPUTS"]
 
@@ -237,6 +237,25 @@ def rms_frequency(sys, p: VehicleParams, outputs=None, f_max: float = 200.0,
     return {o: float(np.sqrt(np.trapezoid(spectra[o], f))) for o in outputs}
 
 
+def modal_recursion(lam: np.ndarray, G: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Run ``z_k[j+1] = lam_k z_k[j] + G[k, j]`` for every mode k at once.
+
+    ``lam`` (n,) are the eigenvalues of a discrete state matrix, ``G`` (n, N)
+    the modal forcing, ``z`` (n,) the modal state at the first sample; it is
+    updated in place to the state after the last one, so that long records
+    can be run in chunks. Returns the modal states at the N samples, (n, N).
+    """
+    Z = np.empty(G.shape, complex)
+    for k in range(G.shape[0]):
+        # lfilter's r[j] = a r[j-1] + g[j], started from a z[0], gives r[j] = z[j+1].
+        a = lam[k]
+        r, _ = lfilter([1.0], [1.0, -a], G[k], zi=np.array([a * z[k]]))
+        Z[k, 0] = z[k]
+        Z[k, 1:] = r[:-1]
+        z[k] = r[-1]
+    return Z
+
+
 class _ModalStepper:
     """Exact ZOH discretisation of ``sys`` run as one first-order recursion per
     eigenvalue of the discrete state matrix; keeps its state between calls so
@@ -260,16 +279,7 @@ class _ModalStepper:
 
     def step(self, U: np.ndarray) -> np.ndarray:
         """Outputs for the input samples ``U`` (N, m); returns (N, p)."""
-        G = self.VinvBd @ U.T                  # (n, N)
-        Z = np.empty(G.shape, complex)
-        for k in range(G.shape[0]):
-            # z[j] = a z[j-1] + g[j-1] with z[0] the carried state; lfilter's
-            # r[j] = a r[j-1] + g[j] started from a z[0] gives r[j] = z[j+1].
-            a = self.lam[k]
-            r, _ = lfilter([1.0], [1.0, -a], G[k], zi=np.array([a * self.z[k]]))
-            Z[k, 0] = self.z[k]
-            Z[k, 1:] = r[:-1]
-            self.z[k] = r[-1]
+        Z = modal_recursion(self.lam, self.VinvBd @ U.T, self.z)
         return np.real(self.CV @ Z).T + U @ self.D.T
 
 

@@ -153,6 +153,7 @@ import numpy as np
 import scipy.linalg as sla
 import control
 
+from . import assess
 from .assess import to_display
 from .centralized import design_vehicle, PIEZO_INPUTS
 from .model import CONTROL_INPUTS, TRACK_INPUTS
@@ -622,18 +623,7 @@ class _ModalLoop:
 
     def outputs(self, W: np.ndarray) -> np.ndarray:
         """Outputs at the samples of ``W`` (2, N): array (n_y, N)."""
-        from scipy.signal import lfilter
-        G = self.VB @ W
-        Z = np.empty(G.shape, complex)
-        for k in range(G.shape[0]):
-            # z[j+1] = lam z[j] + g[j]; lfilter's r[j] = lam r[j-1] + g[j]
-            # started from lam z[0] gives r[j] = z[j+1]
-            a = self.lam[k]
-            r, _ = lfilter([1.0], [1.0, -a], G[k], zi=np.array([a * self.z[k]]))
-            Z[k, 0] = self.z[k]
-            Z[k, 1:] = r[:-1]
-            self.z[k] = r[-1]
-        return np.real(self.CV @ Z)
+        return np.real(self.CV @ assess.modal_recursion(self.lam, self.VB @ W, self.z))
 
 
 def simulate_fixed(sysd, F, p: VehicleParams, duration: float, seed: int = 0,
