@@ -1,13 +1,19 @@
 """Wall time of one RMS evaluation by each assessment method.
 
-Run: .venv/bin/python benchmarks/bench_rms.py [--repeat N]
+Run: OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_rms.py [--repeat N]
 Prints the median and spread of N runs for each case, and the ratio of the
 methods to the covariance evaluation, all measured in this one run.
+
+On this 2-core machine the default multi-threaded BLAS makes the ~1 ms
+covariance cases bimodal (1 ms or 8 ms, depending on the thread pool's
+state); one BLAS thread gives steady numbers, so the script reports which
+setting it ran with.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 
@@ -55,6 +61,7 @@ def main():
     for name, fn in cases.items():
         fn()  # warm-up
         results[name] = timed(fn, args.repeat if "time domain" not in name else 3)
+    print(f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}")
     base = results["covariance, passive flexible (14 states)"][0]
     print(f"{'case':45s} {'median':>10s} {'min':>10s} {'max':>10s} {'x covariance':>13s}")
     for name, (med, lo, hi) in results.items():
