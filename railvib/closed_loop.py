@@ -36,20 +36,16 @@ given frequency grid (Hz), ready for plotting.
 
 from __future__ import annotations
 
-from functools import lru_cache
 
 import numpy as np
 import control
 
 from . import assess, hydraulic
-from .lqg import lqg, Q1_DEFAULT, Q2_DEFAULT
 from .model import vehicle, ACC_OUTPUTS, DEFL_OUTPUTS, CONTROL_INPUTS, TRACK_INPUTS
 from .params import VehicleParams
-from .skyhook import skyhook
 
 __all__ = ["with_deflection_rates", "close_loop", "balance", "is_stable", "rms",
-           "rms_display", "psd", "force_ratio", "figure_psds", "figure_pulse_responses",
-           "RATE_OUTPUTS", "LOOP_OUTPUTS", "FIGURE_CASES"]
+           "rms_display", "psd", "force_ratio", "RATE_OUTPUTS", "LOOP_OUTPUTS"]
 
 RATE_OUTPUTS = ["defl_rate_L", "defl_rate_R"]
 #: Outputs of every closed loop (SI): accelerations, deflections, actual forces.
@@ -223,59 +219,3 @@ def force_ratio(p: VehicleParams, controller: control.StateSpace, f,
     if reference == "demand":
         return {u: np.abs(Hr[k]) / np.abs(Hr[k + 2]) for k, u in enumerate(CONTROL_INPUTS)}
     raise ValueError(f"reference must be 'ideal_loop' or 'demand', got {reference!r}")
-
-
-# --- the systems behind the chapter-6 figures --------------------------------
-
-#: Figure groups: case -> figures it feeds.
-FIGURE_CASES = {
-    "skyhook": "Figs 6.5-6.9 (c_b = 12e4, c_1 = 4)",
-    "lqg_rigid": "Figs 6.12-6.16 (K_rLQG, q_1 = 1/0.1^2, q_2 = 1/0.012^2)",
-    "lqg_flexible": "Figs 6.17-6.21 (K_LQG, same weights)",
-    "actuator": "Figs 6.22-6.24 (G + K_sky, ideal vs hydraulic actuators)",
-}
-
-
-@lru_cache(maxsize=None)
-def _figure_systems(p: VehicleParams, case: str) -> dict:
-    Gr, G = vehicle(p, flexible=False), vehicle(p, flexible=True)
-    if case == "skyhook":
-        k = skyhook(p, 12e4, 4.0)
-        return {"G_r (passive)": Gr, "G (passive)": G,
-                "G_r + K_sky": close_loop(Gr, k), "G + K_sky": close_loop(G, k)}
-    if case == "lqg_rigid":
-        k = lqg(p, Q1_DEFAULT, Q2_DEFAULT, flexible=False)
-        return {"G_r (passive)": Gr, "G (passive)": G,
-                "G_r + K_rLQG": close_loop(Gr, k), "G + K_rLQG": close_loop(G, k)}
-    if case == "lqg_flexible":
-        k = lqg(p, Q1_DEFAULT, Q2_DEFAULT, flexible=True)
-        return {"G (passive)": G, "G + K_LQG": close_loop(G, k)}
-    if case == "actuator":
-        k = skyhook(p, 12e4, 4.0)
-        return {"G + K_sky, ideal act.": close_loop(G, k),
-                "G + K_sky, real act.": close_loop(G, k, "hydraulic")}
-    raise ValueError(f"case must be one of {list(FIGURE_CASES)}, got {case!r}")
-
-
-def figure_psds(p: VehicleParams, case: str, f) -> dict:
-    """PSDs behind a chapter-6 figure group (see ``FIGURE_CASES``).
-
-    Returns ``{curve label: {output: PSD array}}`` with outputs ``acc_L,
-    acc_C, acc_R`` ((m/s^2)^2/Hz) for every curve and ``u_L, u_R`` (N^2/Hz)
-    for the controlled ones; passive curves are included for reference.
-    """
-    f = np.asarray(f, float)
-    out = {}
-    for label, sys in _figure_systems(p, case).items():
-        names = [o for o in ACC_OUTPUTS + CONTROL_INPUTS if o in sys.output_labels]
-        out[label] = psd(sys, p, f, names)
-    return out
-
-
-def figure_pulse_responses(p: VehicleParams, case: str, duration: float = 5.0,
-                           dt: float = 1e-3) -> dict:
-    """Responses to the 0.3 s track-velocity pulse of Fig 4.3 (the thesis's
-    "step responses", Figs 6.5, 6.12, 6.17), ``{curve label: {"t": ...,
-    output: array}}``; see :func:`railvib.assess.pulse_response`."""
-    return {label: assess.pulse_response(sys, p, duration, dt)
-            for label, sys in _figure_systems(p, case).items()}

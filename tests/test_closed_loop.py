@@ -102,19 +102,6 @@ def test_real_actuator_leaves_the_deflections(p, table):
     assert len(rows) == 2 and all(r["status"] == "ok" for r in rows), rows
 
 
-def test_figure_helpers_return_arrays(p):
-    f = np.linspace(0.1, 30.0, 50)
-    d = closed_loop.figure_psds(p, "skyhook", f)
-    assert set(d) == {"G_r (passive)", "G (passive)", "G_r + K_sky", "G + K_sky"}
-    assert d["G + K_sky"]["u_L"].shape == f.shape
-    assert "u_L" not in d["G (passive)"]
-    for case in ("lqg_rigid", "lqg_flexible", "actuator"):
-        for curves in closed_loop.figure_psds(p, case, f).values():
-            assert all(np.all(np.isfinite(v)) and np.all(v >= 0) for v in curves.values())
-    with pytest.raises(ValueError):
-        closed_loop.figure_psds(p, "nonsense", f)
-
-
 def test_bad_controllers_are_refused(p, flexible):
     proper = control.ss([], [], [], np.ones((2, 2)), inputs=["acc_L", "acc_R"],
                         outputs=["u_L", "u_R"], name="static")
