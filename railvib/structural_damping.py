@@ -78,8 +78,9 @@ Calibration (documented; the thesis prints neither)
   depends on d_p through the sensor constant (``K_s/C_p ~ 1/d_p``: a smaller
   d_p raises its signal-to-noise ratio against the fixed V). The damping and
   the voltage level therefore fix q_y and d_p separately. Result: d_p =
-  0.0794 m, which puts the patch sensor z_s = 0.50 mm from the neutral axis
-  (the d_p = 1 m default of :mod:`railvib.piezo` gives 0.04 mm).
+  0.0794 m, which puts the patch sensor z_s = 0.50 mm from the neutral axis;
+  :mod:`railvib.piezo` takes this lever arm as its default, so chapters 5, 7
+  and 8 share one set of piezo constants.
 
 Stored results of :func:`calibrate` for the thesis parameters:
 :data:`LEVER_ARM` and :data:`Q_Y`.
