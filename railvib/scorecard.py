@@ -148,8 +148,12 @@ def main(argv=None) -> int:
     parser.add_argument("--json", action="store_true", help="emit JSON")
     parser.add_argument("--chapter", type=int, action="append",
                         help="only this chapter (repeatable)")
+    parser.add_argument("--status", choices=("ok", "miss", "erratum"), action="append",
+                        help="only entries with this status (repeatable)")
     args = parser.parse_args(argv)
     rows = entries(chapters=args.chapter)
+    if args.status:
+        rows = [r for r in rows if r["status"] in args.status]
     if args.json:
         print(json.dumps(rows, indent=1))
     else:

@@ -54,3 +54,11 @@ def test_cli_json_has_the_documented_keys():
 def test_cli_without_a_command_prints_usage():
     res = subprocess.run([sys.executable, "-m", "railvib"], capture_output=True, text=True)
     assert res.returncode == 2 and "usage" in res.stderr
+
+
+def test_cli_filters_by_chapter_and_status():
+    out = subprocess.run([sys.executable, "-m", "railvib", "scorecard", "--json",
+                          "--chapter", "4", "--status", "erratum"],
+                         capture_output=True, text=True, check=True).stdout
+    rows = json.loads(out)
+    assert rows and all(r["chapter"] == 4 and r["status"] == "erratum" for r in rows)
