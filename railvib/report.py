@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-__all__ = ["scorecard_frame", "side_by_side", "status_counts"]
+__all__ = ["scorecard_frame", "side_by_side", "status_counts", "print_comparison"]
 
 
 def scorecard_frame(rows: list[dict]) -> pd.DataFrame:
@@ -50,3 +50,14 @@ def status_counts(rows: list[dict]) -> pd.DataFrame:
     df = pd.DataFrame(rows)
     return (df.groupby(["chapter", "status"]).size().unstack(fill_value=0)
               .reindex(columns=["ok", "miss", "erratum"], fill_value=0))
+
+
+def print_comparison(rows: list[dict], table: str, *, row_width: int = 20,
+                     column_width: int = 22, number_width: int = 8, digits: int = 2) -> None:
+    """Print one table's entries as fixed-width text: row, column, thesis value,
+    reproduced value, status. Stable across machines, for checked notebook cells."""
+    for r in rows:
+        if r["table"] == table:
+            print(f"{r['row'][:row_width]:{row_width}s} {r['column'][:column_width]:{column_width}s} "
+                  f"{r['thesis']:{number_width}.{digits}f} {r['reproduced']:{number_width}.{digits}f}  "
+                  f"{r['status']}")
