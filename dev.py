@@ -15,8 +15,8 @@ one reruns a chapter with your own parameters.
                            # (extra arguments go to jupyter lab, e.g. --no-browser)
 
 Options: ``book --stored-outputs`` builds from the outputs saved in the
-notebooks without executing them (what CI checks); ``test -- ARGS`` passes
-ARGS to pytest. Needs only Python 3.11, 3.12 or 3.13 with venv and pip.
+notebooks without executing them (a quick look at prose); ``test -- ARGS``
+passes ARGS to pytest. Needs only Python 3.11, 3.12 or 3.13 with venv and pip.
 """
 
 # Keep the lines up to the version check parseable by old Pythons, so that
@@ -132,38 +132,90 @@ def ensure_env() -> Path:
 
 # ---------------------------------------------------------------- book, test
 
+BOOK_FILES = ("_config.yml", "_toc.yml", "references.bib")
+
+
+def stage_book(notebook_dir: Path, stage: Path) -> Path:
+    """A copy of the book's sources in ``stage`` with the notebooks taken from
+    ``notebook_dir`` (already executed) and execution switched off."""
+    if stage.exists():
+        shutil.rmtree(stage)
+    (stage / "chapters").mkdir(parents=True)
+    for name in BOOK_FILES:
+        shutil.copy2(ROOT / name, stage / name)
+    shutil.copytree(ROOT / "_ext", stage / "_ext", ignore=shutil.ignore_patterns("__pycache__"))
+    for page in CHAPTERS.glob("*.md"):
+        shutil.copy2(page, stage / "chapters" / page.name)
+    for nb in CHAPTERS.glob("*.ipynb"):
+        shutil.copy2(notebook_dir / nb.name, stage / "chapters" / nb.name)
+    config = stage / "_config.yml"
+    text = config.read_text()
+    if "execute_notebooks: cache" not in text:
+        raise RuntimeError("_config.yml: expected 'execute_notebooks: cache' to switch off")
+    config.write_text(text.replace("execute_notebooks: cache", 'execute_notebooks: "off"'))
+    return stage
+
+
+def notebook_tool(py: Path, *args) -> int:
+    """``tools/notebooks.py ARGS`` in the project's environment; its exit code."""
+    cmd = [str(py), str(ROOT / "tools" / "notebooks.py"), *map(str, args)]
+    print("+", " ".join(cmd), flush=True)
+    return subprocess.run(cmd, cwd=ROOT).returncode
+
+
 def book(args: list) -> None:
+    """Execute every chapter from scratch (two at a time; an execution of the
+    same inputs that already succeeded in this checkout is reused), then build
+    the book from those outputs. Exits non-zero when any chapter failed, also
+    on a rebuild: a failed execution is never reused, and its page shows the
+    error with nothing stale below it. ``--stored-outputs`` builds from the
+    outputs saved in git instead (a quick look at prose; nothing executed)."""
     py = ensure_env()
-    jb = py.with_name("jupyter-book.exe" if os.name == "nt" else "jupyter-book")
-    cmd = [jb, "build", ROOT, "-W", "-n", "--keep-going"]
+    build = ROOT / "_build"
     if "--stored-outputs" in args:
-        # Same book, but from the outputs stored in the notebooks.
-        # (the copy lives in a temporary directory: relative paths in it made absolute)
-        config = (ROOT / "_config.yml").read_text().replace(
-            "execute_notebooks: cache", "execute_notebooks: \"off\"").replace(
-            "railvib_book: _ext", f"railvib_book: {ROOT / '_ext'}")
-        tmp = Path(tempfile.mkdtemp()) / "_config.yml"
-        tmp.write_text(config)
-        cmd += ["--config", tmp]
-    run(*cmd, cwd=ROOT)
-    print(f"book: {ROOT / '_build' / 'html' / 'index.html'}")
+        source, failed = CHAPTERS, 0
+    else:
+        failed = notebook_tool(py, "execute", "--jobs", "2", "--out", build / "executed")
+        source = build / "executed"
+    stage = stage_book(source, build / "source")
+    jb = py.with_name("jupyter-book.exe" if os.name == "nt" else "jupyter-book")
+    proc = subprocess.run([str(jb), "build", str(stage), "--path-output", str(ROOT),
+                           "-W", "-n", "--keep-going"], cwd=ROOT)
+    print(f"book: {build / 'html' / 'index.html'}")
+    if failed or proc.returncode:
+        print("dev.py book: FAILED -- " + ("a chapter did not execute (see above; its page "
+              "shows the error)" if failed else f"jupyter-book exited {proc.returncode}"),
+              file=sys.stderr)
+        sys.exit(1)
 
 
 def test(args: list) -> None:
+    """pytest on two workers (pytest-xdist; ``-n`` in ARGS overrides). The
+    notebook tests execute every chapter, or reuse an execution of the same
+    inputs that already succeeded in this checkout (``dev.py book``'s)."""
     py = ensure_env()
     extra = args[1:] if args[:1] == ["--"] else args
-    run(py, "-m", "pytest", *extra, cwd=ROOT)
+    if not any(a == "-n" or a.startswith(("-n", "--numprocesses")) for a in extra):
+        extra = ["-n", "2", *extra]
+    try:
+        run(py, "-m", "pytest", *extra, cwd=ROOT)
+    except subprocess.CalledProcessError as exc:
+        sys.exit(exc.returncode)
 
 
 def lab(args: list) -> None:
-    """JupyterLab (from the lock) on chapters/, its kernel the .venv Python."""
+    """JupyterLab (from the lock) on chapters/, its kernel the .venv Python.
+    dev.py becomes the server (exec): stopping this process stops JupyterLab."""
     py = ensure_env()
     extra = args[1:] if args[:1] == ["--"] else args
     print("dev.py lab: the notebooks' kernel 'Python 3' is this environment's Python; "
           "stop the server with Ctrl-C", flush=True)
     if hasattr(os, "geteuid") and os.geteuid() == 0 and "--allow-root" not in extra:
         extra = ["--allow-root", *extra]    # containers often run as root; Jupyter refuses it
-    run(py, "-m", "jupyterlab", f"--ServerApp.root_dir={CHAPTERS}", *extra, cwd=CHAPTERS)
+    os.chdir(CHAPTERS)
+    cmd = [str(py), "-m", "jupyterlab", f"--ServerApp.root_dir={CHAPTERS}", *extra]
+    print("+", " ".join(cmd), flush=True)
+    os.execv(str(py), cmd)
 
 
 # ----------------------------------------------------------------------- run
@@ -212,6 +264,19 @@ def notebook_parameters(nb_path: Path) -> dict:
             params[name] = eval(compile(ast.Expression(expr), nb_path.name, "eval"),
                                 {"__builtins__": {}}, dict(params))
     return params
+
+
+def shown_value(value) -> str:
+    """A value as the reader would type it (floats by %.12g: 100.0, not
+    99.99999999999999); the same rule as railvib.thesis.rerun.display_value,
+    which dev.py cannot import (it runs outside the environment)."""
+    if isinstance(value, float):
+        text = f"{value:.12g}"
+        return text if any(c in text for c in ".eni") else text + ".0"
+    if isinstance(value, (list, tuple)):
+        inner = ", ".join(shown_value(v) for v in value)
+        return f"[{inner}]" if isinstance(value, list) else f"({inner})"
+    return repr(value)
 
 
 def _kind(value) -> str:
@@ -273,33 +338,20 @@ def check_parameters(nb_path: Path, pairs) -> dict:
 def run_directory(stem: str, params: dict, base: Path = RUNS) -> Path:
     if not params:
         return base / f"{stem}-defaults"
-    tag = "_".join(f"{k}={v!r}" for k, v in params.items())
+    tag = "_".join(f"{k}={shown_value(v)}" for k, v in params.items())
     tag = re.sub(r"[^A-Za-z0-9_.=+-]+", "", tag.replace(", ", ",").replace(",", "+"))
     return base / f"{stem}-{tag[:120]}"
 
 
-# Runs inside .venv (papermill and nbconvert live there, not in the Python
-# that runs dev.py). argv: notebook, output directory, JSON parameters.
-_EXECUTE = r"""
+# Runs inside .venv: the package's own knob rules (railvib.thesis.rerun.KNOBS).
+_CHECK_KNOBS = r"""
 import json, sys
-from pathlib import Path
-import nbformat, papermill
-from nbconvert import HTMLExporter
-
-src, out, params = Path(sys.argv[1]), Path(sys.argv[2]), json.loads(sys.argv[3])
-out.mkdir(parents=True, exist_ok=True)
-executed = out / src.name
-error = None
+from railvib.thesis import rerun
 try:
-    papermill.execute_notebook(str(src), str(executed), parameters=params,
-                               cwd=str(src.parent), progress_bar=False)
-except papermill.PapermillExecutionError as exc:
-    error = exc
-nb = nbformat.read(executed, as_version=4)
-html = out / (src.stem + ".html")
-html.write_text(HTMLExporter().from_notebook_node(nb)[0], encoding="utf-8")
-print(json.dumps({"notebook": str(executed), "html": str(html),
-                  "error": None if error is None else f"{error.ename}: {error.evalue}"}))
+    rerun.check_knobs(json.loads(sys.argv[1]))
+except (ValueError, KeyError) as exc:
+    print(str(exc).strip("'\""))
+    sys.exit(3)
 """
 
 
@@ -343,14 +395,36 @@ def summary(nb_path: Path, max_lines: int = 60) -> list:
     return lines
 
 
-def execute(py, nb_path: Path, params: dict, out_dir: Path) -> dict:
-    """Execute ``nb_path`` with ``params`` using interpreter ``py``; return the paths."""
-    proc = subprocess.run([str(py), "-c", _EXECUTE, str(nb_path), str(out_dir),
-                           json.dumps(params)], capture_output=True, text=True)
+def check_values(py: Path, params: dict) -> None:
+    """The package's rules for the given knob values (UsageError naming the bad ones)."""
+    if not params:
+        return
+    proc = subprocess.run([str(py), "-c", _CHECK_KNOBS, json.dumps(params)],
+                          capture_output=True, text=True)
+    if proc.returncode == 3:
+        raise UsageError(proc.stdout.strip())
+    if proc.returncode != 0:
+        sys.stderr.write(proc.stderr)
+        raise RuntimeError(f"checking the parameters failed (exit {proc.returncode})")
+
+
+def execute(py, nb_path: Path, params: dict, out_dir: Path, timeout: float | None) -> dict:
+    """Execute ``nb_path`` with ``params`` (tools/notebooks.py, the book's
+    executor) and render it to HTML; return the record with the paths."""
+    executed = out_dir / nb_path.name
+    cmd = [str(py), str(ROOT / "tools" / "notebooks.py"), "one", str(nb_path), str(executed),
+           "--parameters", json.dumps(params)]
+    if timeout is not None:
+        cmd += ["--timeout", str(timeout)]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
         sys.stderr.write(proc.stderr)
         raise RuntimeError(f"executing {nb_path.name} failed (exit {proc.returncode})")
-    return json.loads(proc.stdout.strip().splitlines()[-1])
+    record = json.loads(proc.stdout.strip().splitlines()[-1])
+    html = out_dir / (nb_path.stem + ".html")
+    subprocess.run([str(py), str(ROOT / "tools" / "notebooks.py"), "html", str(executed),
+                    str(html)], check=True)
+    return dict(record, notebook=str(executed), html=str(html))
 
 
 def rerun(args: list) -> None:
@@ -365,25 +439,29 @@ def rerun(args: list) -> None:
                              "Python literal of the default's type (repeatable)")
     parser.add_argument("--list", action="store_true", help="list the parameters and stop")
     parser.add_argument("--out", type=Path, default=RUNS, help="base directory (default %(default)s)")
+    parser.add_argument("--timeout", type=float, default=None,
+                        help="seconds a cell may run (default: the chapter's budget in "
+                             "tools/notebooks.py)")
     opts = parser.parse_args(args)
     try:
         nb_path = chapter_notebook(opts.chapter)
         if opts.list:
             for name, default in notebook_parameters(nb_path).items():
-                print(f"{name} = {default!r}")
+                print(f"{name} = {shown_value(default)}")
             return
         params = check_parameters(nb_path, opts.parameter)
+        py = ensure_env()
+        check_values(py, params)
     except UsageError as exc:
         print(f"dev.py run: {exc}", file=sys.stderr)
         sys.exit(2)
-    py = ensure_env()
     out_dir = run_directory(nb_path.stem, params, opts.out)
-    shown = ", ".join(f"{k}={v!r}" for k, v in params.items()) or "the defaults"
+    shown = ", ".join(f"{k}={shown_value(v)}" for k, v in params.items()) or "the defaults"
     print(f"dev.py run: executing {nb_path.name} with {shown} ...", flush=True)
-    result = execute(py, nb_path, params, out_dir)
+    result = execute(py, nb_path, params, out_dir, opts.timeout)
     print(f"notebook: {result['notebook']}")
     print(f"html:     {result['html']}")
-    if result["error"]:
+    if result["status"] != "ok":
         print(f"dev.py run: the chapter stopped with {result['error']} "
               "(the notebook shows where)", file=sys.stderr)
         sys.exit(1)

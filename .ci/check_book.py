@@ -7,7 +7,9 @@ Fails (exit 1) if a page has
 * a missing image: an ``<img>`` whose local file does not exist or is empty;
 * a console error: an uncaught exception or failed load reported by the page;
 * a reference to the network: a script, stylesheet, image, iframe or font
-  loaded from ``http(s)://`` (links a reader may follow are fine).
+  loaded from ``http(s)://`` (links a reader may follow are fine);
+* an error output: a traceback a cell left on the page (a chapter that
+  failed to execute), or raw ``{glue...}`` markup (a glued number missing).
 
 Usage: ``python3 .ci/check_book.py [_build/html] [--browser PATH]``. Uses only
 the standard library, so it runs with any Python 3.11+.
@@ -43,12 +45,15 @@ class Page(HTMLParser):
         self.errors = 0          # mjx-merror elements
         self.images: list[str] = []
         self.remote: list[str] = []
+        self.tracebacks = 0      # error outputs of cells (myst-nb: class "traceback")
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
         classes = (a.get("class") or "").split()
         if "math" in classes and tag in ("span", "div"):
             self.math += 1
+        if "traceback" in classes or "output_error" in classes:
+            self.tracebacks += 1
         if tag == "mjx-container":
             self.rendered += 1
         if tag == "mjx-merror":
@@ -86,6 +91,11 @@ def check(page: Path, root: Path, chrome: str) -> list[str]:
     static.feed(page.read_text(encoding="utf-8"))
     if dom.errors:
         problems.append(f"{dom.errors} MathJax error(s) (mjx-merror)")
+    if static.tracebacks or "Traceback (most recent call last)" in proc.stdout:
+        problems.append(f"error output: {max(static.tracebacks, 1)} cell(s) show a traceback")
+    raw_glue = re.findall(r"\{glue(?::\w+)?\}`[^`]*`", proc.stdout)
+    if raw_glue:
+        problems.append(f"raw glue markup: {', '.join(dict.fromkeys(raw_glue))[:200]}")
     if dom.math > dom.rendered:
         problems.append(f"untypeset math: {dom.math} math elements, {dom.rendered} rendered")
     for src in dict.fromkeys(dom.images):

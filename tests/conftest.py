@@ -16,19 +16,38 @@ from railvib.params import thesis_defaults
 from railvib.thesis import calibrations, scorecard
 
 
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def load_tool(name: str):
+    """``tools/<name>.py`` (or ``dev.py`` for "dev") as a module."""
+    path = ROOT / "dev.py" if name == "dev" else ROOT / "tools" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(f"railvib_tool_{name}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def pytest_configure(config):
     config.addinivalue_line(
         "markers", "slow: takes tens of seconds (still runs by default; deselect with "
         "-m 'not slow')")
+    config.addinivalue_line(
+        "markers", "notebook: executes a chapter notebook (deselect with -m 'not notebook')")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Notebook executions first, longest first: with ``-n 2`` they start at
+    once and the unit tests fill the workers around them."""
+    nb = [i for i in items if i.get_closest_marker("notebook")]
+    rest = [i for i in items if not i.get_closest_marker("notebook")]
+    items[:] = nb + rest
 
 
 @pytest.fixture(scope="session")
 def dev():
     """The repository's dev.py as a module (its run/lab/book helpers)."""
-    spec = importlib.util.spec_from_file_location("dev", Path(__file__).resolve().parents[1] / "dev.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_tool("dev")
 
 
 @pytest.fixture(scope="session")

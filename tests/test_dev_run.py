@@ -55,6 +55,43 @@ def test_invalid_values_are_rejected(dev, capsys):
     assert "no chapter 'ch99'" in err and "ch3_assessment" in err
 
 
+def rejected_value(dev, capsys, tmp_path, *argv):
+    """Run ``dev.py run ARGV --out tmp_path`` with the environment in place but
+    execution forbidden; the message of its usage error."""
+    def must_not_execute(*args, **kw):
+        raise AssertionError("dev.py run executed a chapter with a bad value")
+    saved = dev.ensure_env, dev.execute
+    dev.ensure_env, dev.execute = (lambda: Path(sys.executable)), must_not_execute
+    try:
+        with pytest.raises(SystemExit) as exit_info:
+            dev.main(["run", *argv, "--out", str(tmp_path / "runs")])
+    finally:
+        dev.ensure_env, dev.execute = saved
+    assert exit_info.value.code == 2
+    assert not (tmp_path / "runs").exists(), "a rejected run wrote files"
+    return capsys.readouterr().err
+
+
+def test_bad_values_are_refused_in_the_knobs_unit(dev, capsys, tmp_path):
+    err = rejected_value(dev, capsys, tmp_path, "6", "-p", "speed_kmh", "-5")
+    assert "speed_kmh = -5.0" in err and "km/h" in err and "m/s" not in err
+    err = rejected_value(dev, capsys, tmp_path, "6", "-p", "n_modes", "0")
+    assert "n_modes = 0" in err and ">= 1" in err
+    err = rejected_value(dev, capsys, tmp_path, "8", "-p", "hinf_margin", "0.9")
+    assert "hinf_margin = 0.9" in err
+    # several bad knobs are named together
+    err = rejected_value(dev, capsys, tmp_path, "4", "-p", "track_roughness", "0",
+                         "-p", "bending_damping", "1.5")
+    assert "track_roughness = 0.0" in err and "bending_damping = 1.5" in err
+
+
+def test_list_prints_values_as_typed(dev, capsys):
+    dev.main(["run", "6", "--list"])
+    out = capsys.readouterr().out
+    assert "lqg_q1 = 100.0\n" in out and "skyhook_cb = 120000.0\n" in out
+    assert "99.9999" not in out
+
+
 def test_values_are_coerced(dev):
     nb = dev.chapter_notebook("3")
     assert dev.check_parameters(nb, [("speed_kmh", "250"), ("seed", "3")]) == {
@@ -78,8 +115,8 @@ def test_rerun_chapter_3_end_to_end(dev, tmp_path):
     params = dev.check_parameters(nb, [("speed_kmh", "250"), ("record_length", "200")])
     out = dev.run_directory(nb.stem, params, tmp_path)
     assert out.name == "ch3_assessment-speed_kmh=250.0_record_length=200.0"
-    result = dev.execute(sys.executable, nb, params, out)
-    assert result["error"] is None
+    result = dev.execute(sys.executable, nb, params, out, None)
+    assert result["status"] == "ok" and result["error"] is None
     assert Path(result["notebook"]).parent == out and Path(result["html"]).exists()
     # thesis conditions: 5.4283e-04 (m/s)^2/Hz at 198 km/h; linear in speed
     level = velocity_psd_level(result["notebook"])

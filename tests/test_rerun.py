@@ -22,16 +22,7 @@ from railvib.thesis import rerun
 ROOT = Path(__file__).resolve().parents[1]
 
 #: notebook stem -> thesis module holding its your_run
-CHAPTERS = {
-    "ch3_assessment": "railvib.thesis.ch3",
-    "ch4_model": "railvib.thesis.ch4",
-    "ch5_actuators": "railvib.thesis.ch5",
-    "ch6_active_suspension": "railvib.thesis.ch6",
-    "ch7_decentralized": "railvib.thesis.ch7",
-    "ch8_centralized": "railvib.thesis.ch8",
-    "ch9_conclusions": "railvib.thesis.ch9",
-    "ch10_beyond": "railvib.thesis.beyond",
-}
+CHAPTERS = rerun.CHAPTERS
 #: names that mean the same thing wherever they appear
 COMMON = {"speed_kmh": rerun.THESIS_SPEED_KMH, "track_roughness": rerun.THESIS_ROUGHNESS}
 
@@ -43,6 +34,50 @@ def _notebook(stem):
 def test_every_chapter_notebook_is_mapped():
     stems = {p.stem for p in (ROOT / "chapters").glob("ch*_*.ipynb")}
     assert stems == set(CHAPTERS)
+
+
+#: One value per knob that its rule must refuse (a sign, a range, a type).
+BAD_VALUES = {"speed_kmh": -5.0, "track_roughness": 0.0, "n_modes": 0, "seed": -1,
+              "record_length": 0.0, "first_bending_frequency": -8.45, "bending_damping": 1.5,
+              "force_demand_kN": 0.0, "demand_frequency": -1.0, "disturbance_velocity": 0.0,
+              "element_length": 30.0, "fixed_sensor": -1.0, "search_step": 0.0,
+              "skyhook_cb": -1.0, "skyhook_c1": float("nan"), "lqg_q1": 0.0, "lqg_q2": -1.0,
+              "lag_corner": 0.0, "figure_configuration": 5, "voltage_limit": 0.0, "k_u1": 0.0,
+              "k_u2": -1.0, "hinf_margin": 1.0, "mpc_gamma2": 0.0, "n_draws": 0,
+              "backend": "gpu", "bandwidth_factor": 0.5}
+
+
+def test_every_knob_is_declared_once_with_a_rule(dev):
+    names = set()
+    for stem in list(CHAPTERS) + ["explore"]:
+        names |= set(dev.notebook_parameters(_notebook(stem)))
+    assert names == set(rerun.KNOBS), "parameters cells and rerun.KNOBS differ"
+    assert set(BAD_VALUES) == set(rerun.KNOBS)
+
+
+@pytest.mark.parametrize("stem", list(CHAPTERS) + ["explore"])
+def test_knob_rules_accept_the_defaults(dev, stem):
+    rerun.check_knobs(dev.notebook_parameters(_notebook(stem)))
+
+
+@pytest.mark.parametrize("name", sorted(BAD_VALUES))
+def test_knob_rules_refuse_a_bad_value_by_name(name):
+    with pytest.raises(ValueError, match=rf"^{name} = "):
+        rerun.check_knobs({name: BAD_VALUES[name]})
+
+
+def test_knob_messages_use_the_knobs_unit():
+    with pytest.raises(ValueError) as info:
+        rerun.check_knobs({"speed_kmh": -5.0, "n_modes": 3})
+    assert str(info.value) == "speed_kmh = -5.0 must be a positive finite number (km/h)"
+    with pytest.raises(KeyError, match="sped_kmh"):
+        rerun.check_knobs({"sped_kmh": 250.0})
+
+
+def test_display_value_is_what_one_would_type():
+    assert rerun.display_value(1 / 0.10 ** 2) == "100.0"
+    assert rerun.display_value(2.5e-7) == "2.5e-07"
+    assert rerun.display_value(3) == "3" and rerun.display_value("loky") == "'loky'"
 
 
 def _same(a, b):

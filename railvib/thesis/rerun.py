@@ -33,8 +33,9 @@ import pandas as pd
 
 from railvib.params import VehicleParams, thesis_defaults
 
-__all__ = ["THESIS_SPEED_KMH", "THESIS_ROUGHNESS", "operating_point", "knob_defaults", "unit_label",
-           "changed", "beside", "banner"]
+__all__ = ["THESIS_SPEED_KMH", "THESIS_ROUGHNESS", "CHAPTERS", "KNOBS", "Knob", "check_knobs",
+           "display_value", "operating_point", "knob_defaults", "unit_label", "changed", "beside",
+           "banner"]
 
 #: The thesis's running speed in km/h (the default of every ``speed_kmh``).
 THESIS_SPEED_KMH = round(thesis_defaults().speed * 3.6, 9)
@@ -51,6 +52,158 @@ def operating_point(speed_kmh: float = THESIS_SPEED_KMH,
     """
     return dataclasses.replace(thesis_defaults(), speed=speed_kmh / 3.6,
                                track_roughness=track_roughness, **fields)
+
+
+#: Notebook (stem) -> the thesis module holding its ``your_run``.
+CHAPTERS = {
+    "ch3_assessment": "railvib.thesis.ch3",
+    "ch4_model": "railvib.thesis.ch4",
+    "ch5_actuators": "railvib.thesis.ch5",
+    "ch6_active_suspension": "railvib.thesis.ch6",
+    "ch7_decentralized": "railvib.thesis.ch7",
+    "ch8_centralized": "railvib.thesis.ch8",
+    "ch9_conclusions": "railvib.thesis.ch9",
+    "ch10_beyond": "railvib.thesis.beyond",
+}
+
+
+@dataclasses.dataclass(frozen=True)
+class Knob:
+    """What a parameters-cell name means: its unit (as the reader types it)
+    and the rule a value must meet, checked before a chapter runs.
+
+    ``check(value)`` returns None for a good value and otherwise the reason,
+    phrased in the knob's own unit (``"must be a positive finite number of
+    km/h"``)."""
+
+    unit: str
+    check: Callable[[object], str | None]
+
+
+def _number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _positive(unit):
+    return Knob(unit, lambda v: None if _number(v) and v > 0 else
+                f"must be a positive finite number{' of ' + unit if unit else ''}")
+
+
+def _non_negative(unit):
+    return Knob(unit, lambda v: None if _number(v) and v >= 0 else
+                f"must be a finite number >= 0{' (' + unit + ')' if unit else ''}")
+
+
+def _integer(low, high=None, what="an integer"):
+    def check(v):
+        ok = isinstance(v, int) and not isinstance(v, bool) and v >= low and (high is None or v <= high)
+        return None if ok else f"must be {what} from {low}" + (f" to {high}" if high else " up")
+    return check
+
+
+def _vehicle_field(field: str, unit: str, scale: float = 1.0) -> Knob:
+    """A knob that is a :class:`~railvib.params.VehicleParams` field (times
+    ``scale``): the vehicle's own validation decides, its message is
+    re-worded in the knob's unit."""
+    def check(v):
+        if not _number(v):
+            return f"must be a finite number of {unit}"
+        try:
+            dataclasses.replace(thesis_defaults(), **{field: v * scale})
+        except ValueError as exc:
+            reason = str(exc).split(", got")[0]
+            reason = reason[len(field):].strip() if reason.startswith(field) else reason
+            return f"{reason} ({unit})" if unit else reason
+        return None
+    return Knob(unit, check)
+
+
+def _n_modes(v):
+    from railvib.model import vehicle
+    if not (isinstance(v, int) and not isinstance(v, bool)):
+        return "must be an integer >= 1"
+    try:
+        vehicle(thesis_defaults(), flexible=True, n_modes=v)
+    except ValueError as exc:
+        return str(exc).split(", got")[0].replace("n_modes ", "")
+    return None
+
+
+def _backend(v):
+    from railvib.robustness import BACKENDS
+    return None if v in BACKENDS else f"must be one of {', '.join(BACKENDS)}"
+
+
+#: Every name a parameters cell may hold, with its unit and rule (one
+#: declaration; ``tests/test_rerun.py`` checks that every chapter's knobs are here).
+KNOBS: dict[str, Knob] = {
+    "speed_kmh": _vehicle_field("speed", "km/h", 1 / 3.6),
+    "track_roughness": _vehicle_field("track_roughness", "m"),
+    "n_modes": Knob("", _n_modes),
+    "seed": Knob("", _integer(0, what="an integer")),
+    "record_length": _positive("s"),
+    "first_bending_frequency": _vehicle_field("first_bending_frequency", "Hz"),
+    "bending_damping": _vehicle_field("bending_damping", ""),
+    "force_demand_kN": _positive("kN"),
+    "demand_frequency": _positive("Hz"),
+    "disturbance_velocity": _positive("m/s"),
+    "element_length": Knob("m", lambda v: None if _number(v) and 0 < v < thesis_defaults().body_length
+                           else "must be a length in m between 0 and the body length"),
+    "fixed_sensor": Knob("m", lambda v: None if _number(v) and 0 <= v <= thesis_defaults().body_length
+                         else "must be a position in m on the body (0 to the body length)"),
+    "search_step": _positive("m"),
+    "skyhook_cb": _non_negative("N s/m"),
+    "skyhook_c1": _non_negative(""),
+    "lqg_q1": _positive("(s^2/m)^2"),
+    "lqg_q2": _positive("1/m^2"),
+    "lag_corner": _positive("rad/s"),
+    "figure_configuration": Knob("", _integer(1, 4, "a placement configuration")),
+    "voltage_limit": _positive("V"),
+    "k_u1": _positive(""),
+    "k_u2": _positive(""),
+    "hinf_margin": Knob("", lambda v: None if _number(v) and v > 1 else
+                        "must be a number > 1 (the level over the optimal one)"),
+    "mpc_gamma2": _positive(""),
+    "n_draws": Knob("", _integer(1, what="a whole number of draws")),
+    "backend": Knob("", _backend),
+    "bandwidth_factor": Knob("", lambda v: None if _number(v) and v >= 1 else
+                             "must be a number >= 1 (the corner's spread factor)"),
+}
+
+
+def display_value(value) -> str:
+    """A knob value as the reader would type it: floats by ``%.12g``
+    (``1 / 0.10 ** 2`` shows as 100, not 99.99999999999999)."""
+    if isinstance(value, float):
+        text = f"{value:.12g}"
+        return text if any(c in text for c in ".e") or not math.isfinite(value) else text + ".0"
+    if isinstance(value, (list, tuple)):
+        inner = ", ".join(display_value(v) for v in value)
+        return f"[{inner}]" if isinstance(value, list) else f"({inner})"
+    return repr(value)
+
+
+def check_knobs(values: dict) -> None:
+    """Check parameters-cell values by their knobs' rules before anything runs.
+
+    Raises
+    ------
+    ValueError
+        Naming every bad knob, its value as given and the reason in its unit
+        (``speed_kmh = -5.0 must be a positive finite number of km/h``).
+    KeyError
+        For a name no chapter declares.
+    """
+    unknown = sorted(set(values) - set(KNOBS))
+    if unknown:
+        raise KeyError(f"no knob named {', '.join(unknown)}")
+    bad = []
+    for name, value in values.items():
+        reason = KNOBS[name].check(value)
+        if reason:
+            bad.append(f"{name} = {display_value(value)} {reason}")
+    if bad:
+        raise ValueError("; ".join(bad))
 
 
 def knob_defaults(your_run: Callable) -> dict:
@@ -138,7 +291,8 @@ def banner(your_run: Callable, knobs: dict) -> str:
     if not diff:
         return ("**Your run is at the thesis's conditions** (the parameters cell holds its "
                 "defaults); the comparisons with the thesis below are computed there too.")
-    items = ", ".join(f"`{k}` = {v!r} (thesis: {d!r})" for k, (d, v) in diff.items())
+    items = ", ".join(f"`{k}` = {display_value(v)} (thesis: {display_value(d)})"
+                      for k, (d, v) in diff.items())
     return (f"**Your run differs from the thesis's conditions** in {items}. The tables that "
             "compare with the thesis (and the scorecard) stay at the thesis's conditions; "
             "the 'your run' columns show what your values change.")

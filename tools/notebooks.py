@@ -1,0 +1,351 @@
+"""Execute the book's notebooks: one executor for the book, the tests and reruns.
+
+Runs inside the project's environment (``.venv/bin/python tools/notebooks.py``)::
+
+    python tools/notebooks.py execute [--jobs 2] [--out _build/executed] [NOTEBOOK ...]
+    python tools/notebooks.py one SRC DST [--parameters JSON] [--timeout S]
+
+``execute`` runs every chapter (or the ones named) from scratch, ``--jobs``
+at a time, each in its own kernel and its own process, and writes the
+executed copies to ``--out`` beside a small record per notebook
+(``<stem>.json``: status, seconds, the first error, the digest of its inputs).
+A copy whose record says it succeeded *and* whose digest equals the current
+inputs (the notebook's cells, every file of the package, the lock, the
+Python version) is reused instead of executed again; a failed one never is.
+A fresh clone has no copies, so it executes everything; within one CI run
+the book reuses what the tests executed (each notebook runs once).
+
+Every code cell's stored output is cleared before execution, so a notebook
+that stops at a failing cell shows nothing stale below it. Cells tagged
+``skip-execution`` are not run (the explore page's sliders: without a front
+end ``ipywidgets.interact`` can leave the executor waiting, nbclient issue
+312). Each notebook has a time budget (:data:`BUDGET_S`); a cell still running
+when the budget is spent is stopped and the notebook fails with a timeout.
+
+:func:`checked_differences` compares the cells tagged ``nbval-check-output``
+with the outputs stored in git, by nbval's rule (``text/plain``, ``text/html``
+and stream text compared; images not).
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import hashlib
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+CHAPTERS = ROOT / "chapters"
+EXECUTED = ROOT / "_build" / "executed"
+
+#: Seconds a notebook may take, from kernel start to its last cell, on the
+#: project's 2-core machine with the other worker busy. A hang guard, not a
+#: benchmark (``benchmarks/bench_book.py`` measures): several times the
+#: measured time, so a loaded machine passes and a hang does not.
+DEFAULT_BUDGET_S = 300
+BUDGET_S = {"ch8_centralized": 600, "ch10_beyond": 420}
+
+SKIP_TAG = "skip-execution"
+CHECK_TAG = "nbval-check-output"
+
+
+def notebooks() -> list[Path]:
+    """Every notebook of the book, longest first (the schedule of ``execute``)."""
+    return sorted(CHAPTERS.glob("*.ipynb"), key=lambda p: (-budget(p), p.name))
+
+
+def budget(nb_path: Path) -> float:
+    return float(BUDGET_S.get(Path(nb_path).stem, DEFAULT_BUDGET_S))
+
+
+def _package_digest() -> str:
+    h = hashlib.sha256(platform.python_version().encode())
+    for path in sorted((ROOT / "railvib").rglob("*")):
+        if path.suffix in (".py", ".json") and "__pycache__" not in path.parts:
+            h.update(str(path.relative_to(ROOT)).encode())
+            h.update(path.read_bytes())
+    lock = ROOT / "requirements-lock.txt"
+    if lock.exists():
+        h.update(lock.read_bytes())
+    h.update(Path(__file__).read_bytes())
+    return h.hexdigest()
+
+
+def digest(nb_path: Path, parameters: dict | None = None) -> str:
+    """SHA-256 of everything an execution of ``nb_path`` depends on."""
+    nb = json.loads(Path(nb_path).read_text(encoding="utf-8"))
+    cells = [(c["cell_type"], "".join(c["source"]), c.get("metadata", {}).get("tags", []))
+             for c in nb["cells"]]
+    h = hashlib.sha256(_package_digest().encode())
+    h.update(json.dumps([cells, parameters or {}], sort_keys=True).encode())
+    return h.hexdigest()
+
+
+# ------------------------------------------------------------ one notebook
+
+def execute_one(src: Path, dst: Path, parameters: dict | None = None,
+                timeout: float | None = None) -> dict:
+    """Execute ``src`` into ``dst`` (in this process); return its record.
+
+    ``parameters`` are injected after the cell tagged ``parameters``
+    (papermill's convention). The record: ``status`` ("ok", "error" or
+    "timeout"), ``seconds``, ``error`` (None or "Name: message"),
+    ``cell`` (index of the failing cell or None).
+    """
+    import nbformat
+    from nbclient import NotebookClient
+    from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError
+
+    src, dst = Path(src), Path(dst)
+    nb = nbformat.read(src, as_version=4)
+    if parameters:
+        from papermill.parameterize import parameterize_notebook
+        nb = parameterize_notebook(nb, parameters)
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs, cell.execution_count = [], None
+    limit = budget(src) if timeout is None else float(timeout)
+    client = NotebookClient(nb, timeout=int(limit), kernel_name="python3",
+                            skip_cells_with_tag=SKIP_TAG, allow_errors=False,
+                            resources={"metadata": {"path": str(src.parent)}})
+    record = {"status": "ok", "error": None, "cell": None}
+    t0 = time.perf_counter()
+    try:
+        client.execute()
+    except CellTimeoutError as exc:
+        record.update(status="timeout", error=f"timeout after {limit:.0f} s: {str(exc)[:200]}")
+    except CellExecutionError as exc:
+        record.update(status="error", error=f"{exc.ename}: {exc.evalue}"[:2000])
+    except DeadKernelError as exc:
+        record.update(status="error", error=f"DeadKernelError: {exc}"[:2000])
+    record["seconds"] = round(time.perf_counter() - t0, 2)
+    if record["status"] != "ok":
+        record["cell"] = next((i for i, c in enumerate(nb.cells) if c.cell_type == "code"
+                               and any(o.get("output_type") == "error" for o in c.outputs)),
+                              None)
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    tmp = dst.with_suffix(".tmp")
+    nbformat.write(nb, tmp)
+    os.replace(tmp, dst)
+    return record
+
+
+def error_outputs(nb_path: Path) -> list[str]:
+    """``"cell N: Name: message"`` for every error output saved in a notebook."""
+    nb = json.loads(Path(nb_path).read_text(encoding="utf-8"))
+    found = []
+    for i, cell in enumerate(nb["cells"]):
+        for out in cell.get("outputs", []):
+            if out.get("output_type") == "error":
+                found.append(f"cell {i}: {out.get('ename')}: {out.get('evalue')}")
+    return found
+
+
+# -------------------------------------------------------------- many
+
+def _record_path(out: Path, nb_path: Path) -> Path:
+    return out / f"{nb_path.stem}.json"
+
+
+def reusable(nb_path: Path, out: Path = EXECUTED) -> dict | None:
+    """The stored record of a successful execution of the current inputs, or None."""
+    try:
+        record = json.loads(_record_path(out, nb_path).read_text())
+    except (OSError, ValueError):
+        return None
+    if (record.get("status") == "ok" and record.get("digest") == digest(nb_path)
+            and (out / nb_path.name).exists() and not error_outputs(out / nb_path.name)):
+        return record
+    return None
+
+
+def run_child(nb_path: Path, out: Path = EXECUTED, parameters: dict | None = None,
+              timeout: float | None = None) -> dict:
+    """Execute one notebook in a child process (its own interpreter and
+    kernel) and store its record beside the executed copy."""
+    nb_path, out = Path(nb_path), Path(out)
+    dst = out / nb_path.name
+    limit = budget(nb_path) if timeout is None else float(timeout)
+    cmd = [sys.executable, str(Path(__file__).resolve()), "one", str(nb_path), str(dst),
+           "--timeout", str(limit)]
+    if parameters:
+        cmd += ["--parameters", json.dumps(parameters)]
+    t0 = time.perf_counter()
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=limit + 120)
+        lines = proc.stdout.strip().splitlines()
+        record = json.loads(lines[-1]) if proc.returncode == 0 and lines else {
+            "status": "error", "cell": None, "seconds": round(time.perf_counter() - t0, 2),
+            "error": f"executor exited {proc.returncode}: {proc.stderr.strip()[-1500:]}"}
+    except subprocess.TimeoutExpired:
+        record = {"status": "timeout", "cell": None, "seconds": round(time.perf_counter() - t0, 2),
+                  "error": f"no answer from the executor within {limit + 120:.0f} s"}
+    record.update(notebook=nb_path.name, digest=digest(nb_path, parameters),
+                  budget_s=limit, parameters=parameters or {})
+    out.mkdir(parents=True, exist_ok=True)
+    _record_path(out, nb_path).write_text(json.dumps(record, indent=1) + "\n")
+    return record
+
+
+def ensure_executed(nb_path: Path, out: Path = EXECUTED) -> dict:
+    """The record of ``nb_path`` executed with the current inputs: reused when
+    a successful one exists, else executed now."""
+    record = reusable(Path(nb_path), Path(out))
+    if record is not None:
+        return dict(record, reused=True)
+    return dict(run_child(nb_path, out), reused=False)
+
+
+def execute_all(paths=None, out: Path = EXECUTED, jobs: int = 2, stream=sys.stdout) -> dict:
+    """Execute (or reuse) every notebook, ``jobs`` at a time; ``{name: record}``.
+
+    Prints one line per finished notebook (``[k/n] name: ok 41.2 s``)."""
+    paths = [Path(p) for p in (paths or notebooks())]
+    paths.sort(key=lambda p: (-budget(p), p.name))
+    results, t0 = {}, time.perf_counter()
+    print(f"notebooks: executing {len(paths)} with {jobs} worker(s) into {out}", file=stream,
+          flush=True)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, int(jobs))) as pool:
+        futures = {pool.submit(ensure_executed, p, out): p for p in paths}
+        for k, fut in enumerate(concurrent.futures.as_completed(futures), 1):
+            p = futures[fut]
+            rec = results[p.name] = fut.result()
+            how = "reused" if rec.get("reused") else f"{rec['seconds']:.1f} s"
+            line = f"[{k}/{len(paths)}] {p.stem}: {rec['status']} ({how})"
+            if rec["status"] != "ok":
+                line += f" -- {rec['error']}"
+            print(line, file=stream, flush=True)
+    failed = [n for n, r in results.items() if r["status"] != "ok"]
+    print(f"notebooks: {len(paths) - len(failed)} of {len(paths)} ok in "
+          f"{time.perf_counter() - t0:.0f} s" + (f"; failed: {', '.join(failed)}" if failed else ""),
+          file=stream, flush=True)
+    return results
+
+
+# ------------------------------------------------------- checked outputs
+
+_COMPARED = ("text/plain", "text/html")
+
+
+def _comparable(outputs) -> list:
+    out = []
+    for o in outputs:
+        kind = o.get("output_type")
+        if kind == "stream":
+            out.append(("stream", o.get("name"), "".join(o.get("text", ""))))
+        elif kind in ("execute_result", "display_data"):
+            data = o.get("data", {})
+            for mime in _COMPARED:
+                if mime in data:
+                    out.append((mime, "".join(data[mime])))
+        elif kind == "error":
+            out.append(("error", o.get("ename"), o.get("evalue")))
+    return out
+
+
+def checked_differences(stored: Path, executed: Path) -> list[str]:
+    """Cells tagged ``nbval-check-output`` whose fresh outputs differ from the
+    stored ones: ``["cell 12: ...", ...]`` (empty when all agree). Matches
+    cells by position; a notebook whose cell list changed is reported."""
+    a = json.loads(Path(stored).read_text(encoding="utf-8"))["cells"]
+    b = json.loads(Path(executed).read_text(encoding="utf-8"))["cells"]
+    b = [c for c in b if "injected-parameters" not in c.get("metadata", {}).get("tags", [])]
+    if [c["cell_type"] for c in a] != [c["cell_type"] for c in b]:
+        return ["the executed notebook's cells do not match the stored ones"]
+    diffs = []
+    for i, (ca, cb) in enumerate(zip(a, b)):
+        if ca["cell_type"] != "code" or CHECK_TAG not in ca.get("metadata", {}).get("tags", []):
+            continue
+        want, got = _comparable(ca.get("outputs", [])), _comparable(cb.get("outputs", []))
+        if want != got:
+            diffs.append(f"cell {i}: stored {str(want)[:400]!r}\n         fresh  {str(got)[:400]!r}")
+    return diffs
+
+
+# ------------------------------------------------------------ HTML of a run
+
+_GLUE_ROLE = re.compile(r"\{glue(?::text|:any)?\}`([^`:]+)(?::([^`]*))?`")
+
+
+def glued_values(nb) -> dict:
+    """``{name: text/plain}`` of the values a notebook glued (myst-nb's glue)."""
+    values = {}
+    for cell in nb["cells"]:
+        for out in cell.get("outputs", []):
+            meta = out.get("metadata", {}).get("scrapbook", {})
+            if "name" in meta:
+                data = out.get("data", {})
+                values[meta["name"]] = "".join(data.get(meta.get("mime_prefix", "") + "text/plain",
+                                                        data.get("text/plain", "")))
+    return values
+
+
+def render_glue(text: str, values: dict) -> str:
+    """Markdown with every ``{glue:text}`name:fmt``` role replaced by its value
+    (formatted as the book formats it); an unknown name is shown as such."""
+    def sub(m):
+        name, fmt = m.group(1), m.group(2)
+        if name not in values:
+            return f"[{name}: not computed]"
+        raw = values[name]
+        if fmt:
+            try:
+                return format(float(raw), fmt)
+            except ValueError:
+                return raw
+        return raw.strip("'\"")
+    return _GLUE_ROLE.sub(sub, text)
+
+
+def render_html(nb_path: Path, html_path: Path) -> Path:
+    """An HTML page of an executed notebook (nbconvert), with the glued
+    numbers written into the prose as the book shows them."""
+    import nbformat
+    from nbconvert import HTMLExporter
+
+    nb = nbformat.read(Path(nb_path), as_version=4)
+    values = glued_values(nb)
+    for cell in nb.cells:
+        if cell.cell_type == "markdown":
+            cell.source = render_glue(cell.source, values)
+    html_path = Path(html_path)
+    html_path.write_text(HTMLExporter().from_notebook_node(nb)[0], encoding="utf-8")
+    return html_path
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="tools/notebooks.py", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    ex = sub.add_parser("execute", help="execute (or reuse) the book's notebooks")
+    ex.add_argument("notebooks", nargs="*", type=Path)
+    ex.add_argument("--jobs", type=int, default=2)
+    ex.add_argument("--out", type=Path, default=EXECUTED)
+    one = sub.add_parser("one", help="execute one notebook in this process")
+    one.add_argument("src", type=Path)
+    one.add_argument("dst", type=Path)
+    one.add_argument("--parameters", default="{}")
+    one.add_argument("--timeout", type=float, default=None)
+    html = sub.add_parser("html", help="render an executed notebook to HTML (glue filled in)")
+    html.add_argument("src", type=Path)
+    html.add_argument("dst", type=Path)
+    args = parser.parse_args(argv)
+    if args.command == "html":
+        render_html(args.src, args.dst)
+        return 0
+    if args.command == "one":
+        record = execute_one(args.src, args.dst, json.loads(args.parameters) or None, args.timeout)
+        print(json.dumps(record))
+        return 0
+    results = execute_all(args.notebooks or None, args.out, args.jobs)
+    return 0 if all(r["status"] == "ok" for r in results.values()) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
