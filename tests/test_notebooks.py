@@ -29,3 +29,69 @@ def test_notebook(nb_path):
     assert not nbtools.error_outputs(executed)
     differences = nbtools.checked_differences(nb_path, executed)
     assert not differences, "checked outputs differ from the stored ones:\n" + "\n".join(differences)
+
+
+def _notebook_with_failing_cell(path):
+    import nbformat
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell("print('before')"),
+                nbformat.v4.new_code_cell("raise ValueError('a failing chapter')"),
+                nbformat.v4.new_code_cell("print('after')")]
+    # a stale output stored below the failing cell, as git would hold it
+    nb.cells[2].outputs = [nbformat.v4.new_output("stream", name="stdout", text="stale\n")]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nbformat.write(nb, path)
+    return path
+
+
+def test_a_failing_chapter_stays_failed_and_shows_nothing_stale(tmp_path):
+    src = _notebook_with_failing_cell(tmp_path / "failing.ipynb")
+    out = tmp_path / "executed"
+    first = nbtools.execute_all([src], out, jobs=1)["failing.ipynb"]
+    assert first["status"] == "error" and "a failing chapter" in first["error"]
+    assert first["cell"] == 1
+    executed = out / "failing.ipynb"
+    assert nbtools.error_outputs(executed) == ["cell 1: ValueError: a failing chapter"]
+    import json
+    cells = json.loads(executed.read_text())["cells"]
+    assert "".join(cells[0]["outputs"][0]["text"]) == "before\n"
+    assert cells[2]["outputs"] == []                      # no stale output below the failure
+    # a rebuild does not reuse a failure: it executes again and fails again
+    assert nbtools.reusable(src, out) is None
+    second = nbtools.execute_all([src], out, jobs=1)["failing.ipynb"]
+    assert second["status"] == "error" and not second["reused"]
+
+
+def test_a_cell_past_its_budget_is_stopped(tmp_path):
+    import nbformat
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell("import time; time.sleep(60)")]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    src = tmp_path / "slow.ipynb"
+    nbformat.write(nb, src)
+    record = nbtools.run_child(src, tmp_path / "executed", timeout=3)
+    assert record["status"] == "timeout" and record["seconds"] < 50
+
+
+def test_dev_book_fails_when_a_chapter_failed_although_the_html_built(dev, monkeypatch, tmp_path):
+    """dev.py book exits non-zero whenever an execution failed (the HTML is
+    still built, so the page shows the error)."""
+    import subprocess as sp
+    calls = []
+    monkeypatch.setattr(dev, "ensure_env", lambda: tmp_path / "python")
+    monkeypatch.setattr(dev, "notebook_tool", lambda py, *args: calls.append(args) or 1)
+    monkeypatch.setattr(dev, "stage_book", lambda source, stage: stage)
+    monkeypatch.setattr(dev.subprocess, "run", lambda *a, **k: sp.CompletedProcess(a, 0))
+    with pytest.raises(SystemExit) as info:
+        dev.book([])
+    assert info.value.code == 1 and calls and calls[0][0] == "execute"
+
+
+def test_slider_cells_are_not_executed_headless():
+    """ipywidgets.interact without a front end can leave the executor waiting
+    (nbclient issue 312): every such cell carries skip-execution."""
+    import json
+    for nb_path in nbtools.notebooks():
+        for cell in json.loads(nb_path.read_text())["cells"]:
+            if cell["cell_type"] == "code" and "interact(" in "".join(cell["source"]):
+                assert nbtools.SKIP_TAG in cell.get("metadata", {}).get("tags", []), nb_path.name
