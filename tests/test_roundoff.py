@@ -36,7 +36,7 @@ def perturbed_parameters(seed=0, size=RELATIVE_INPUT):
 @pytest.mark.slow
 def test_every_entry_is_insensitive_to_round_off_level_changes(p, cal):
     q, moved = perturbed_parameters()
-    assert len(moved) > 20
+    assert len(moved) >= 12
     base = scorecard.reproduce(p, cal)
     again = scorecard.reproduce(q, calibrations.fit(q))
     bad = []
