@@ -3,7 +3,6 @@ title: "railvib: active vibration control of flexible railway vehicles"
 author: "The railvib project"
 copyright: "2026"
 only_build_toc_files: true
-bibtex_reference_style: author_year
 bibtex_bibfiles:
   - references.bib
 
@@ -24,16 +23,26 @@ parse:
 sphinx:
   # _ext/railvib_book.py: one copy of each script per page (sphinx-thebe adds
   # its inline configuration twice, a console error in every browser).
+  # It also serves _ext/static/railvib_book.css (wide outputs scroll in their
+  # own box), labels citations by author and year and leaves out constants'
+  # values that do not fit on a line in the API pages.
   local_extensions:
     railvib_book: _ext
   extra_extensions:
     # Serves MathJax 3 from the book itself, so equations typeset offline.
     - sphinx-mathjax-offline
-    # API reference (chapters/api.md) generated from the numpydoc docstrings.
+    # API reference (chapters/api.md, one page per layer under chapters/api/)
+    # generated from the numpydoc docstrings.
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
   config:
     html_show_copyright: false
+    # Citations by author and year, "(Zheng, n.d.)". Jupyter Book passes only
+    # bibtex_bibfiles on to Sphinx from the top level, so these live here;
+    # both styles (author-year in parentheses; unsrt with author-year labels)
+    # are registered by _ext/railvib_book.py.
+    bibtex_reference_style: railvib_author_year
+    bibtex_default_style: railvib_author_year
     # The book is read offline and without a kernel: the explore page's
     # sliders need a live kernel anyway, so no widget JavaScript is loaded
     # from a CDN (myst-nb would add require.js and the widget manager).
