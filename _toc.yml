@@ -18,3 +18,15 @@ parts:
       - file: chapters/errata
       - file: chapters/figures
       - file: chapters/api
+        sections:
+          - file: chapters/api/physics_vehicle
+          - file: chapters/api/physics_assessment
+          - file: chapters/api/physics_ride
+          - file: chapters/api/physics_helpers
+          - file: chapters/api/actuators
+          - file: chapters/api/controllers_suspension
+          - file: chapters/api/controllers_decentralized
+          - file: chapters/api/controllers_centralized
+          - file: chapters/api/controllers_mpc
+          - file: chapters/api/thesis_record
+          - file: chapters/api/thesis_chapters

@@ -146,6 +146,9 @@ def stage_book(notebook_dir: Path, stage: Path) -> Path:
     shutil.copytree(ROOT / "_ext", stage / "_ext", ignore=shutil.ignore_patterns("__pycache__"))
     for page in CHAPTERS.glob("*.md"):
         shutil.copy2(page, stage / "chapters" / page.name)
+    for page in CHAPTERS.glob("*/*.md"):          # pages in subfolders (chapters/api/)
+        (stage / "chapters" / page.parent.name).mkdir(exist_ok=True)
+        shutil.copy2(page, stage / "chapters" / page.parent.name / page.name)
     for nb in CHAPTERS.glob("*.ipynb"):
         shutil.copy2(notebook_dir / nb.name, stage / "chapters" / nb.name)
     config = stage / "_config.yml"
