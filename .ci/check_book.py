@@ -9,7 +9,18 @@ Fails (exit 1) if a page has
 * a reference to the network: a script, stylesheet, image, iframe or font
   loaded from ``http(s)://`` (links a reader may follow are fine);
 * an error output: a traceback a cell left on the page (a chapter that
-  failed to execute), or raw ``{glue...}`` markup (a glued number missing).
+  failed to execute; a traceback in a docstring's example on an API page is
+  not one), or raw ``{glue...}`` markup (a glued number missing);
+* a page too tall to read: taller than :data:`MAX_HEIGHT_PX` at a window
+  :data:`WINDOW_WIDTH` px wide (split it), or wider than that window (a
+  wide table or line that does not scroll in its own box).
+
+The size is measured in the page itself: the browser opens a copy of the page
+(beside it, so every relative link resolves) with a small script added that
+writes the document's scroll height and width into an attribute of ``<html>``
+every 250 ms after load, and ``--dump-dom`` prints the last values once
+MathJax and the theme have laid the page out. Pages in :data:`HEIGHT_ALLOWED`
+are measured and reported but do not fail.
 
 Usage: ``python3 .ci/check_book.py [_build/html] [--browser PATH]``. Uses only
 the standard library, so it runs with any Python 3.11+.
@@ -18,6 +29,7 @@ the standard library, so it runs with any Python 3.11+.
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import shutil
 import subprocess
@@ -26,6 +38,26 @@ from concurrent.futures import ThreadPoolExecutor
 from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import unquote, urlparse
+
+#: Window size of the measurement (px): a laptop screen.
+WINDOW_WIDTH, WINDOW_HEIGHT = 1400, 1000
+#: Tallest page a reader should have to scroll through (px at WINDOW_WIDTH).
+MAX_HEIGHT_PX = 25_000
+#: Pages measured and reported, but not failed, for their height: {page: why}.
+HEIGHT_ALLOWED = {
+    "chapters/scorecard.html": "issue 18 reshapes this page",  # TEMPORARY: issue 18 reshapes this page
+}
+#: Injected before </body> of the measured copy (see the module docstring).
+MEASURE_SCRIPT = """<script>(function () {
+  function measure() {
+    var d = document.documentElement, b = document.body || d;
+    d.setAttribute("data-railvib-height", Math.max(d.scrollHeight, b.scrollHeight));
+    d.setAttribute("data-railvib-width", Math.max(d.scrollWidth, b.scrollWidth));
+    d.setAttribute("data-railvib-window", window.innerWidth);
+  }
+  window.addEventListener("load", function () { measure(); setInterval(measure, 250); });
+})();</script>"""
+SIZE = re.compile(r'data-railvib-(height|width|window)="(\d+)"')
 
 BROWSERS = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
 #: Console messages that are errors (Chromium prints every console message).
@@ -46,10 +78,17 @@ class Page(HTMLParser):
         self.images: list[str] = []
         self.remote: list[str] = []
         self.tracebacks = 0      # error outputs of cells (myst-nb: class "traceback")
+        self.output_text: list[str] = []   # text inside cell outputs (div.cell_output)
+        self._divs = 0           # depth of open <div>s
+        self._outputs: list[int] = []      # depths at which a cell output opened
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
         classes = (a.get("class") or "").split()
+        if tag == "div":
+            self._divs += 1
+            if "cell_output" in classes:
+                self._outputs.append(self._divs)
         if "math" in classes and tag in ("span", "div"):
             self.math += 1
         if "traceback" in classes or "output_error" in classes:
@@ -68,6 +107,21 @@ class Page(HTMLParser):
             self.remote.append(f"<{tag}> {url}")
 
 
+    def handle_endtag(self, tag):
+        if tag == "div":
+            if self._outputs and self._outputs[-1] == self._divs:
+                self._outputs.pop()
+            self._divs -= 1
+
+    def handle_data(self, data):
+        if self._outputs:
+            self.output_text.append(data)
+
+    def printed_traceback(self) -> bool:
+        """A traceback printed as text by a cell (not a docstring's example)."""
+        return "Traceback (most recent call last)" in "".join(self.output_text)
+
+
 def browser(explicit: str | None) -> str:
     for name in ([explicit] if explicit else BROWSERS):
         path = shutil.which(name) if name else None
@@ -76,22 +130,59 @@ def browser(explicit: str | None) -> str:
     sys.exit("check_book: no Chromium found (install Debian's 'chromium' package)")
 
 
-def check(page: Path, root: Path, chrome: str) -> list[str]:
+def measured_copy(page: Path) -> Path:
+    """A copy of ``page`` beside it with :data:`MEASURE_SCRIPT` added."""
+    text = page.read_text(encoding="utf-8")
+    at = text.rfind("</body>")
+    text = text[:at] + MEASURE_SCRIPT + text[at:] if at >= 0 else text + MEASURE_SCRIPT
+    copy = page.with_name(f".{page.stem}.check-book-{os.getpid()}.html")
+    copy.write_text(text, encoding="utf-8")
+    return copy
+
+
+def size_problems(page: Path, root: Path, dom: str) -> tuple[list[str], list[str]]:
+    """(problems, notes) of the page's measured height and width."""
+    sizes = {k: int(v) for k, v in SIZE.findall(dom)}
+    rel = page.relative_to(root).as_posix()
+    if len(sizes) < 3:
+        if re.search(r'http-equiv="refresh"', page.read_text(encoding="utf-8"), re.I):
+            return [], []                # a redirect (index.html): its target is checked
+        return ["the page's size could not be measured"], []
+    problems, notes = [], []
+    if sizes["height"] > MAX_HEIGHT_PX:
+        text = (f"{sizes['height']:,} px tall at a {WINDOW_WIDTH} px window "
+                f"(limit {MAX_HEIGHT_PX:,}): split the page")
+        if rel in HEIGHT_ALLOWED:
+            notes.append(f"{text} (allowed for now: {HEIGHT_ALLOWED[rel]})")
+        else:
+            problems.append(text)
+    if sizes["width"] > sizes["window"]:
+        problems.append(f"{sizes['width']:,} px wide in a {sizes['window']} px window: "
+                        "a wide element does not scroll in its own box")
+    return problems, notes
+
+
+def check(page: Path, root: Path, chrome: str) -> tuple[list[str], list[str]]:
+    copy = measured_copy(page)
     cmd = [chrome, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
            "--disable-background-networking", "--disable-component-update",
+           f"--window-size={WINDOW_WIDTH},{WINDOW_HEIGHT}",
            "--virtual-time-budget=20000", "--enable-logging=stderr", "--v=0",
-           "--dump-dom", page.resolve().as_uri()]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+           "--dump-dom", copy.resolve().as_uri()]
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+    finally:
+        copy.unlink(missing_ok=True)
     problems = []
     if proc.returncode != 0 or "</html>" not in proc.stdout:
-        return [f"the browser could not render it (exit {proc.returncode})"]
+        return [f"the browser could not render it (exit {proc.returncode})"], []
     dom = Page()
     dom.feed(proc.stdout)
     static = Page()                  # the file as shipped: resources it asks for
     static.feed(page.read_text(encoding="utf-8"))
     if dom.errors:
         problems.append(f"{dom.errors} MathJax error(s) (mjx-merror)")
-    if static.tracebacks or "Traceback (most recent call last)" in proc.stdout:
+    if static.tracebacks or dom.printed_traceback():
         problems.append(f"error output: {max(static.tracebacks, 1)} cell(s) show a traceback")
     raw_glue = re.findall(r"\{glue(?::\w+)?\}`[^`]*`", proc.stdout)
     if raw_glue:
@@ -114,7 +205,8 @@ def check(page: Path, root: Path, chrome: str) -> list[str]:
             problems.append("console: " + line.split("] ", 1)[-1][:200])
         elif "net::ERR_" in line:
             problems.append("network: " + line.split("] ", 1)[-1][:200])
-    return problems
+    sizes, notes = size_problems(page, root, proc.stdout)
+    return problems + sizes, notes
 
 
 def main(argv=None) -> int:
@@ -125,22 +217,24 @@ def main(argv=None) -> int:
     opts = ap.parse_args(argv)
     root = opts.html
     pages = sorted(p for p in root.rglob("*.html") if "_static" not in p.parts
-                   and "_sources" not in p.parts)
+                   and "_sources" not in p.parts and not p.name.startswith("."))
     if not pages:
         sys.exit(f"check_book: no pages under {root}")
     chrome = browser(opts.browser)
     with ThreadPoolExecutor(opts.jobs) as pool:
         results = list(pool.map(lambda p: (p, check(p, root, chrome)), pages))
     bad = 0
-    for page, problems in results:
+    for page, (problems, notes) in results:
         rel = page.relative_to(root)
         if problems:
             bad += 1
             print(f"FAIL {rel}")
-            for p in problems:
-                print(f"     {p}")
         else:
             print(f"ok   {rel}")
+        for p in problems:
+            print(f"     {p}")
+        for n in notes:
+            print(f"     note: {n}")
     print(f"check_book: {len(pages) - bad} of {len(pages)} pages clean")
     return 1 if bad else 0
 
