@@ -104,11 +104,11 @@ class Printed:
         (e,) = self.select(table, row, column, output)
         return e
 
-    def allowed(self, entry):
-        return scorecard.allowed_deviation(entry, bool(self.deps[entry.key]))
+    def allowed(self, entry, value=None):
+        return scorecard.allowed_deviation(entry, value)
 
     def within(self, entry, value):
-        return abs(float(value) - entry.thesis) <= self.allowed(entry)
+        return abs(float(value) - entry.thesis) <= self.allowed(entry, value)
 
     def judge(self, entry, value):
         value = float(value)
@@ -118,7 +118,8 @@ class Printed:
             status = "ok" if self.within(entry, value) else "miss"
         return {"key": entry.key, "table": entry.table, "row": entry.row,
                 "column": entry.column, "thesis": entry.thesis, "reproduced": value,
-                "allowed": self.allowed(entry), "status": status}
+                "relative": value / entry.thesis - 1 if entry.thesis else None,
+                "allowed": self.allowed(entry, value), "status": status}
 
 
 @pytest.fixture(scope="session")

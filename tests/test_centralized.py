@@ -133,15 +133,17 @@ def _score(p, cal, printed, table, row):
 
 
 def test_table_8_1(p, cal, printed):
-    """Accelerations and deflections within tolerance, the voltages within the
-    calibrated 10 % (they depend on the lever arm). The forces are not
-    asserted: they miss by +3.4 % and stay visible as misses on the
-    scorecard."""
+    """Accelerations and deflections within tolerance. The forces miss by
+    about +3.4 % and the voltages (which depend on the lever arm, fitted to
+    chapter 7's configuration 4) by about +2.5 %: misses, asserted as such
+    and kept visible on the scorecard."""
     for row in ("without piezo", "with piezo"):
         s = _score(p, cal, printed, "Table 8.1", row)
         assert len(s) == (10 if row == "with piezo" else 7)
         for col, r in s.items():
-            if "forces" not in col:
+            if "forces" in col or "Voltages" in col:
+                assert r["status"] == "miss" and 0.02 < r["relative"] < 0.04, (row, col, r)
+            else:
                 assert r["status"] == "ok", (row, col, r)
             if "Voltages" in col:
                 assert printed.deps[r["key"]], r["key"]
@@ -175,7 +177,7 @@ def test_published_entries_are_well_formed(printed):
     # voltages do (the dependencies are found by perturbation)
     for e in PUBLISHED:
         if e.row in ("without piezo", "C_1"):
-            assert printed.deps[e.key] == [], e.key
+            assert printed.deps[e.key] == {}, e.key
         if e.quantity[-1].startswith("V_"):
             assert "lever_arm" in printed.deps[e.key], e.key
     with pytest.raises(KeyError):
@@ -230,3 +232,20 @@ def test_invalid_inputs_raise(p, design_args, h2_const):
     with pytest.raises(KeyError):
         c.centralized_loop(h2_const[True].vehicle, control.ss(
             [[-1.0]], [[1.0]], [[1.0]], [[0.0]], inputs=["gyro"], outputs=["u_L"]))
+
+
+@pytest.mark.parametrize("on", [False, True], ids=["C_1", "C_2"])
+def test_central_controller_near_the_optimum(hinf, on):
+    """gamma_opt is the Riccati optimum (c.hinf_gamma_opt), not the lowest level
+    at which sb10fd's controller still passes a norm test: 0.1 % above it the
+    central controller exists, is stable and reaches the level (norm by a
+    frequency search here, ab13dd in the code)."""
+    d = hinf[on]
+    ncon = len(d.controller.output_labels)
+    K, gamma, gamma_opt = c.hinf_synthesis(d.plant, 3, ncon, margin=1.001)
+    assert gamma_opt == d.gamma_opt == c.hinf_gamma_opt(d.plant, 3, ncon)
+    cl = d.plant.lft(K, ncon, 3)
+    cl = control.ss(cl.A, cl.B, cl.C, cl.D)
+    assert _stable(cl)
+    norm = norms.hinf_norm(cl, "peak")
+    assert gamma_opt * (1 - 1e-6) <= norm <= gamma * (1 + 1e-6)

@@ -25,8 +25,8 @@ FORCE_LOOP = {e.quantity[1]: e for e in ch5.PUBLISHED if e.quantity[0] == "hydra
 
 def _assert_reproduces(what, value):
     e = FORCE_LOOP[what]
-    assert scorecard.stored_dependencies()[e.key] == []       # nothing calibrated
-    assert abs(value - e.thesis) <= scorecard.allowed_deviation(e, calibrated=False), \
+    assert scorecard.stored_dependencies()[e.key] == {}       # nothing calibrated
+    assert abs(value - e.thesis) <= scorecard.strict_allowance(e), \
         (e.key, value)
 
 

@@ -31,7 +31,7 @@ def test_real_rows_are_judged_against_the_lag_reading(real_rows):
         assert by_key[r["key"]].quantity[3] == ch6.LAG_ACTUATOR
         assert ch6.LAG_READING in r["readings"]
         assert r["status"] == "ok" and r["counted"], r
-        assert r["tolerance"] == "specified"
+        assert r["tolerance"] == "strict"
         # every entry within 2 % of its printed value, not only within the last digit
         assert abs(r["relative"]) <= ch6.FIT_TOLERANCE, r
 

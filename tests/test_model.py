@@ -105,7 +105,7 @@ def test_eigenvalue_table_of_section_4_6(p, flexible, printed):
         _, name, what = e.quantity
         if what in ("frequency", "damping"):
             assert printed.within(e, found[name][what]), e.key
-            assert printed.deps[e.key] == []
+            assert printed.deps[e.key] == {}
     # The printed bounce eigenvalue itself is off (hypothesis E5).
     bounce = found["bounce"]["eigenvalue"]
     for e in table:

@@ -192,20 +192,17 @@ def test_table_8_4_within_class_where_reproduced(p, cal, printed):
     expected_ok = {("without piezo", c) for c in
                    ("Vert. Acce. centre", "Vert. Acce. right")} | {
         ("with piezo", c) for c in
-        ("Vert. Acce. centre", "Vert. Acce. left", "Vert. Acce. right",
-         "Piezo Actu. Voltages A1", "Piezo Actu. Voltages A2", "Piezo Actu. Voltages A3")}
+        ("Vert. Acce. centre", "Vert. Acce. left", "Vert. Acce. right")}
     assert ok == expected_ok, sorted(ok ^ expected_ok)
-    # Only the voltages depend on a calibrated constant (the lever arm); the
-    # left deflection and force with piezo miss the specified band but lie in
-    # the calibrated one.
+    # Only the voltages depend on a calibrated constant (the lever arm); they
+    # lie 7-8 % above the printed ones, a miss the propagated uncertainty of the
+    # lever arm (printed precision of its fitted entry) does not cover.
     entries = {(e.row, e.column): e for e in PUBLISHED if e.table == "Table 8.4"}
     for k, e in entries.items():
         assert bool(printed.deps[e.key]) == k[1].startswith("Piezo"), e.key
-        assert rows[k]["tolerance"] == ("calibrated" if printed.deps[e.key] else "specified")
-    for col in ("Susp. Def. left", "Susp. forces left"):
-        e = entries[("with piezo", col)]
-        assert abs(rows[("with piezo", col)]["deviation"]) <= \
-            scorecard.allowed_deviation(e, calibrated=True)
+        assert rows[k]["tolerance"] == ("propagated" if printed.deps[e.key] else "strict")
+        if k[1].startswith("Piezo"):
+            assert 0.06 < rows[k]["relative"] < 0.09, k
     t = ch8.table_8_4(p, cal)
     assert {k: t[k] for k in t} == {k: ch8.rms(p, cal, "8.4", k == "with piezo") for k in t}
     # piezo control: small gain at the centre, none at the ends (as the thesis says)

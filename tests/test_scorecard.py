@@ -13,8 +13,10 @@ from railvib.thesis.printed import Published, decimals_of
 
 #: The fields of a row (API_CHANGES.md, scorecard.entries).
 FIELDS = {"key", "chapter", "table", "row", "column", "thesis", "reproduced", "unit",
-          "deviation", "relative", "allowed", "tolerance", "depends_on", "status",
-          "readings", "hypotheses", "errata", "duplicate_of", "derived", "counted"}
+          "deviation", "relative", "allowed", "allowance", "beyond_strict", "tolerance",
+          "depends_on", "elasticities", "status", "class", "readings", "chosen_readings",
+          "hypotheses", "errata", "duplicate_of", "identical_to", "echo_of", "derived",
+          "counted"}
 STATUSES = {"ok", "miss", "erratum", "fitted"}
 
 
@@ -50,8 +52,9 @@ def test_every_published_entry_has_one_row_with_every_field(rows, published):
             (e.table, e.row, e.column, e.chapter, e.unit)
         assert r["thesis"] == e.thesis and r["derived"] == e.derived
         assert r["status"] in STATUSES
-        assert r["tolerance"] in ("specified", "calibrated")
-        for field in ("depends_on", "readings", "hypotheses", "errata"):
+        assert r["tolerance"] in ("strict", "propagated")
+        assert r["class"] in scorecard.CLASSES
+        for field in ("depends_on", "readings", "chosen_readings", "hypotheses", "errata"):
             assert isinstance(r[field], list), (r["key"], field)
         assert set(r["depends_on"]) <= set(calibrations.CONSTANTS)
         assert isinstance(r["counted"], bool) and isinstance(r["derived"], bool)
@@ -113,7 +116,14 @@ def test_cli_summary_and_table(rows):
     assert _cli("--summary").strip() == scorecard.format_headline(scorecard.headline(rows))
     table = scorecard.format_table(rows)
     assert table.splitlines()[-1] == scorecard.format_headline(scorecard.headline(rows))
-    assert len(table.splitlines()) == len(rows) + 4
+    assert len(table.splitlines()) == len(rows) + 5
+
+
+def test_cli_filtered_footer_says_what_is_shown_and_the_whole_headline(rows):
+    out = _cli("--chapter", "7", "--status", "miss").strip().splitlines()[-1]
+    n = sum(r["chapter"] == 7 and r["status"] == "miss" for r in rows)
+    assert n and out.startswith(f"{n} of {len(rows)} entries shown (chapter 7; status miss)")
+    assert out.endswith(scorecard.format_headline(scorecard.headline(rows)))
 
 
 def test_cli_without_a_command_prints_usage():
@@ -123,31 +133,50 @@ def test_cli_without_a_command_prints_usage():
 
 # --- the rules ----------------------------------------------------------------
 
-def test_allowed_deviation_rule():
+def test_strict_rule():
     e = Published("T", "r", "c", 150.0, "rad/s", 0, ("x",), 4)
-    assert scorecard.allowed_deviation(e, False) == pytest.approx(3.0)        # 2 %
-    assert scorecard.allowed_deviation(e, True) == pytest.approx(15.0)        # 10 %
+    assert scorecard.strict_allowance(e) == pytest.approx(3.0)        # 2 %
     e = Published("T", "r", "c", 0.2, "-", 1, ("x",), 4)
-    assert scorecard.allowed_deviation(e, False) == pytest.approx(0.1)        # one unit
-    assert scorecard.allowed_deviation(e, True) == pytest.approx(0.1)         # still one unit
+    assert scorecard.strict_allowance(e) == pytest.approx(0.1)        # one unit
     e = Published("T", "r", "c", 2e-9, "V/V", decimals_of("2e-9"), ("x",), 5)
     assert e.decimals == 9
-    assert scorecard.allowed_deviation(e, False) == pytest.approx(1e-9)
+    assert scorecard.strict_allowance(e) == pytest.approx(1e-9)
     assert decimals_of("1.25e-13") == 15 and decimals_of("150") == 0 and decimals_of("0.2500") == 4
 
 
-def test_allowed_follows_depends_on(rows, published):
+def test_allowances_recomputed_from_the_stored_elasticities(rows, published):
+    """allowed = strict + |value| sum_i |eps_i| u_i, with u_i from the printed
+    precision of constant i's own entry (scorecard module doc), by hand here."""
+    stored = scorecard.stored_dependencies()
+    u = {}
+    for name, key in calibrations.FITTED.items():
+        fit = published[key]
+        u[name] = 0.5 * 10.0 ** -fit.decimals / abs(fit.thesis) / abs(stored[key][name])
+    assert u == pytest.approx(scorecard.constant_uncertainties(stored), rel=1e-12)
     for r in rows:
         e = published[r["key"]]
-        specified = max(0.02 * abs(r["thesis"]), 10.0 ** -e.decimals)
-        if r["depends_on"]:
-            assert r["tolerance"] == "calibrated"
-            assert r["allowed"] == pytest.approx(max(specified, 0.10 * abs(r["thesis"])),
-                                                 rel=1e-12), r["key"]
-            assert r["allowed"] >= 0.10 * abs(r["thesis"]) * (1 - 1e-12)
-        else:
-            assert r["tolerance"] == "specified"
-            assert r["allowed"] == pytest.approx(specified, rel=1e-12), r["key"]
+        strict = max(0.02 * abs(e.thesis), 10.0 ** -e.decimals)
+        assert r["elasticities"] == stored[r["key"]]
+        parts = {} if e.derived else {n: abs(r["reproduced"]) * abs(eps) * u[n]
+                                      for n, eps in stored[r["key"]].items()}
+        assert r["allowance"]["strict"] == pytest.approx(strict, rel=1e-12)
+        assert r["allowance"]["propagated"] == pytest.approx(parts, rel=1e-12), r["key"]
+        assert r["allowed"] == pytest.approx(strict + sum(parts.values()), rel=1e-12), r["key"]
+        assert r["tolerance"] == ("propagated" if parts else "strict")
+        assert r["beyond_strict"] == (r["status"] == "ok" and abs(r["deviation"]) > strict)
+
+
+def test_derived_percentages_are_judged_by_the_strict_rule(rows):
+    for r in rows:
+        if r["derived"]:
+            assert r["allowance"]["propagated"] == {} and not r["beyond_strict"], r["key"]
+
+
+def test_few_predictions_pass_only_through_the_propagated_part(rows):
+    """The propagated uncertainty stands for the printed precision of the fitted
+    entries, not a band: only a handful of counted ok entries need it."""
+    beyond = [r for r in rows if r["counted"] and r["beyond_strict"]]
+    assert len(beyond) <= 6, [r["key"] for r in beyond]
 
 
 def test_statuses_follow_deviation_for_judged_rows(rows):
@@ -161,6 +190,7 @@ def test_fitted_entries_are_exactly_the_calibrations_targets(rows, published):
     targets = set(calibrations.FITTED.values())
     assert len(targets) == 8 and targets <= set(published)
     assert {r["key"] for r in rows if r["status"] == "fitted"} == targets
+    assert {r["key"] for r in rows if r["class"] == "fitted"} == targets
     assert set(calibrations.FITTED) == set(calibrations.CONSTANTS)
     by_key = {r["key"]: r for r in rows}
     for name, key in calibrations.FITTED.items():
@@ -221,33 +251,76 @@ def test_duplicates_point_to_an_earlier_printing_of_the_same_quantity(rows, publ
 def test_chapter_9_is_derived_and_not_counted(rows):
     ch9_rows = [r for r in rows if r["chapter"] == 9]
     assert len(ch9_rows) == len(ch9.PUBLISHED) == 18
-    assert all(r["derived"] and not r["counted"] for r in ch9_rows)
+    assert all(r["derived"] and not r["counted"] and r["class"] == "derived" for r in ch9_rows)
     assert not any(r["derived"] for r in rows if r["chapter"] != 9)
 
 
-def test_counted_means_judged_first_printing_not_derived(rows):
+def test_one_class_per_entry_and_counted_means_prediction(rows, published):
     for r in rows:
-        assert r["counted"] == (r["status"] in ("ok", "miss") and r["duplicate_of"] is None
-                                and not r["derived"]), r["key"]
+        e = published[r["key"]]
+        expected = ("fitted" if r["status"] == "fitted" else "erratum" if r["status"] == "erratum"
+                    else "reprint" if r["duplicate_of"] or r["identical_to"]
+                    else "echo" if e.echo else "derived" if e.derived else "prediction")
+        assert r["class"] == expected, r["key"]
+        assert r["counted"] == (r["class"] == "prediction")
+        assert r["echo_of"] == e.echo
+
+
+def test_identical_reprints_are_model_identical_to_an_earlier_prediction(rows, published):
+    by_key = {r["key"]: r for r in rows}
+    position = {r["key"]: i for i, r in enumerate(rows)}
+    identical = [r for r in rows if r["identical_to"]]
+    assert identical
+    for r in identical:
+        t = by_key[r["identical_to"]]
+        assert t["class"] == "prediction" and position[t["key"]] < position[r["key"]]
+        assert published[t["key"]].quantity[-1] == published[r["key"]].quantity[-1]
+        share = abs(t["reproduced"] - r["reproduced"]) / min(
+            scorecard.strict_allowance(published[t["key"]]),
+            scorecard.strict_allowance(published[r["key"]]))
+        assert share <= scorecard.IDENTICAL_SHARE
+
+
+def test_echoes_follow_from_the_inputs_alone(p, published):
+    """An entry is an echo exactly when the inputs alone (no model) give its
+    printed value within the strict rule (ch4.input_only_value)."""
+    from railvib.thesis import ch4
+    candidates = [e for e in published.values() if e.chapter == 4
+                  and ch4.input_only_value(p, e.quantity) is not None]
+    assert len(candidates) >= 9
+    for e in candidates:
+        within = abs(ch4.input_only_value(p, e.quantity) - e.thesis) <= scorecard.strict_allowance(e)
+        assert within == (e.echo is not None), e.key
+    assert all(e.chapter == 4 for e in published.values() if e.echo)
+
+
+def test_chosen_readings_are_readings_with_a_chosen_basis(rows):
+    for r in rows:
+        assert set(r["chosen_readings"]) <= set(r["readings"])
+        for rid in r["readings"]:
+            assert (rid in r["chosen_readings"]) == (errata.get(rid).basis == "chosen")
+    every = {rid for r in rows for rid in r["chosen_readings"]}
+    assert {"E5.2", "E6.4", "E7.1"} <= every
 
 
 def test_headline_counts_equal_direct_counts(rows):
     h = scorecard.headline(rows)
-    counted = [r for r in rows if r["counted"]]
-    derived = [r for r in rows if r["derived"]]
-    assert h == {
-        "entries": len(rows), "predictions": len(counted),
-        "ok": sum(r["status"] == "ok" for r in counted),
-        "miss": sum(r["status"] == "miss" for r in counted),
-        "fitted": sum(r["status"] == "fitted" for r in rows),
-        "errata": sum(r["status"] == "erratum" for r in rows),
-        "reprints": sum(r["duplicate_of"] is not None for r in rows),
-        "derived": len(derived), "derived_ok": sum(r["status"] == "ok" for r in derived)}
-    assert h["ok"] + h["miss"] == h["predictions"]
+    pred = [r for r in rows if r["class"] == "prediction"]
+    ok = [r for r in pred if r["status"] == "ok"]
+    assert sum(h[c] for c in scorecard.CLASSES) == h["entries"] == len(rows)
+    assert h["prediction"] == len(pred) and h["ok"] + h["miss"] == len(pred)
+    assert h["ok_forced"] == sum(not r["chosen_readings"] for r in ok)
+    assert h["ok_forced"] + h["ok_chosen"] == h["ok"]
     assert h["fitted"] == 8
+    assert h["derived_ok"] == sum(r["class"] == "derived" and r["status"] == "ok" for r in rows)
+    assert sum(h["by_reading"].values()) >= h["ok_chosen"]
     assert scorecard.headline() == h
     text = scorecard.format_headline(h)
-    assert f"{h['ok']} of {h['predictions']}" in text and f"{h['entries']} entries" in text
+    assert f"{h['ok']} of {h['prediction']} predictions" in text
+    assert f"{h['ok_forced']} on forced readings alone, {h['ok_chosen']} resting on chosen" in text
+    assert f"{h['entries']} entries in all" in text
+    for rid in h["by_reading"]:
+        assert rid in text
 
 
 def test_chapter_4_misses_name_a_hypothesis(rows):
@@ -257,6 +330,7 @@ def test_chapter_4_misses_name_a_hypothesis(rows):
     miss = [r for r in ch4 if r["status"] == "miss"]
     assert all(r["hypotheses"] for r in miss), miss
     assert all(not r["depends_on"] for r in ch4)
+    assert sum(r["class"] == "echo" for r in ch4) == 7
 
 
 # --- dependencies ---------------------------------------------------------------
@@ -266,7 +340,7 @@ def test_stored_dependencies_cover_exactly_the_published_entries(published):
     assert set(stored) == set(published)
     assert all(set(v) <= set(calibrations.CONSTANTS) for v in stored.values())
     by_key = {r["key"]: r for r in scorecard.entries()}
-    assert all(by_key[k]["depends_on"] == v for k, v in stored.items())
+    assert all(by_key[k]["depends_on"] == sorted(v) for k, v in stored.items())
 
 
 def test_dependency_sanity(published):
@@ -275,9 +349,9 @@ def test_dependency_sanity(published):
         if e.table == "Table 5.1" and e.erratum is None:
             assert "gain_product" in stored[key], key
         if e.table.startswith("Table 6."):
-            assert stored[key] == [], key
+            assert stored[key] == {}, key
         if e.table == "Table 7.3" and e.quantity[-1].startswith("defl"):
-            assert stored[key] == [], key       # K_1 does not change the deflections
+            assert stored[key] == {}, key       # K_1 does not change the deflections
     # the centre spacing moves configuration 4's second mode, nothing else of Table 5.1
     spacing = {k for k, e in published.items()
                if e.table == "Table 5.1" and "centre_spacing" in stored[k]}
@@ -291,7 +365,9 @@ def test_stored_dependencies_match_a_fresh_perturbation_run():
     fresh = scorecard.dependencies()
     stored = scorecard.stored_dependencies()
     assert set(fresh) == set(stored)
-    differ = {k: (stored[k], fresh[k]) for k in stored if sorted(stored[k]) != sorted(fresh[k])}
+    differ = {k: (stored[k], fresh[k]) for k in stored if sorted(stored[k]) != sorted(fresh[k])
+              or any(abs(fresh[k][c] - stored[k][c]) > 1e-3 * max(1.0, abs(stored[k][c]))
+                     for c in stored[k])}
     assert not differ, differ
 
 

@@ -12,7 +12,7 @@ constant               what it is                              fitted to
 ``gain_product``       K_a K_s / C_p of the piezo pair (N m)   Table 5.1, configuration 2, H-inf q1
 ``centre_spacing``     spacing of the three mounting           Table 5.1, configuration 4, H-inf q2
                        positions of configurations 3-4 (m)
-``lever_arm``          d_p of (5.18) (m); z_s follows          Table 7.2, configuration 3, voltage A1
+``lever_arm``          d_p of (5.18) (m); z_s follows          Table 7.2, configuration 4, voltage A1
                        from ``gain_product``
 ``q_y[1] centre``,     K_1 weights of configuration 1          Table 7.1, configuration 1, damping of
 ``q_y[1] sides``       (m/s^2)                                 modes 1 and 2
@@ -74,7 +74,9 @@ CONSTANTS = ("gain_product", "centre_spacing", "lever_arm", "q_y[1] centre",
 FITTED = {
     "gain_product": "Table 5.1 | config. 2 | Hinf norm q1",
     "centre_spacing": "Table 5.1 | config. 4 | Hinf norm q2",
-    "lever_arm": "Table 7.2 | 3 | Piezo Act. Voltages A1",
+    # configuration 4, not 3: Table 7.2's configuration-3 voltages are printed
+    # with other values in Tables 7.4 and 7.6 (erratum E7.4)
+    "lever_arm": "Table 7.2 | 4 | Piezo Act. Voltages A1",
     "q_y[1] centre": "Table 7.1 | config. 1, 1st flexible mode | ξ_i",
     "q_y[1] sides": "Table 7.1 | config. 1, 2nd flexible mode | ξ_i",
     "q_y[2]": "Table 7.1 | config. 2, 1st flexible mode | ξ_i",
@@ -204,7 +206,9 @@ def _fit_gain_product(p):
 
 
 def _voltage_target():
-    return _printed(FITTED["lever_arm"]).thesis
+    """(configuration number, printed voltage) the lever arm is fitted to."""
+    entry = _printed(FITTED["lever_arm"])
+    return int(entry.row), entry.thesis
 
 
 def _damping_target(number):
@@ -218,8 +222,9 @@ def fit(p: VehicleParams, regulator: str = "state_only") -> Calibration:
 
     Order: the centre spacing and the gain product (Table 5.1, closed
     forms), then the lever arm by a bracketed root search on the
-    configuration-3 voltage, with the configuration-3 weight refitted to its
-    damping at every trial, then the other configurations' weights.
+    voltage of the configuration named by :data:`FITTED` (4), with that
+    configuration's weight refitted to its damping at every trial, then the
+    other configurations' weights.
 
     Raises
     ------
@@ -229,12 +234,13 @@ def fit(p: VehicleParams, regulator: str = "state_only") -> Calibration:
     spacing = spacing_fit(p)["chosen"]
     gain = _fit_gain_product(p)
     cfgs = placement.configurations(printed_candidates(), spacing)
-    target_v = _voltage_target()
+    number, target_v = _voltage_target()
+    cfg = cfgs[number]
 
     def volt(d_p):
         pz = with_gain_product(gain, d_p)
-        q = sd.fit_weight(p, cfgs[3], pz, _damping_target(3), regulator)
-        cl = sd.close_k1(p, cfgs[3], sd.structural_damping(p, cfgs[3], q, pz, regulator), pz)
+        q = sd.fit_weight(p, cfg, pz, _damping_target(number), regulator)
+        cl = sd.close_k1(p, cfg, sd.structural_damping(p, cfg, q, pz, regulator), pz)
         return sd.voltage_rms(cl, p)["V_1"]
 
     g = lambda ld: math.log(volt(math.exp(ld)) / target_v)

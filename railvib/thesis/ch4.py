@@ -43,6 +43,14 @@ _MODES = [
     ("Rear bogie bounce", "bogie_b", -21.10, 62.8, 0.318, 10.55, (2, 1, 3, 2)),
 ]
 
+#: Entries that restate inputs (``Published.echo``): their values follow from
+#: the bending-mode inputs (first frequency, the free-free ratio of the second,
+#: modal damping) or the bogie spacing and speed alone, within the strict rule.
+_BENDING_INPUTS = "first_bending_frequency, bending_damping"
+_ECHOES = {("bending1", "frequency"): _BENDING_INPUTS, ("bending1", "imag"): _BENDING_INPUTS,
+           ("bending2", "frequency"): _BENDING_INPUTS, ("bending2", "imag"): _BENDING_INPUTS,
+           ("bending2", "real"): _BENDING_INPUTS, ("bending2", "damping"): _BENDING_INPUTS}
+
 PUBLISHED: list[Published] = []
 for _row, _key, _re, _im, _zeta, _freq, _dec in _MODES:
     for _column, _value, _unit, _d, _what in (
@@ -54,7 +62,8 @@ for _row, _key, _re, _im, _zeta, _freq, _dec in _MODES:
         if _key == "bounce":
             _notes += ("E5",)
         PUBLISHED.append(Published(_EIG, _row, _column, _value, _unit, _d,
-                                   ("mode", _key, _what), 4, _notes))
+                                   ("mode", _key, _what), 4, _notes,
+                                   echo=_ECHOES.get((_key, _what))))
 
 #: RMS outputs in the column order of the RMS tables (left, centre, right).
 RMS_OUTPUTS = [("acc_L", "%g"), ("acc_C", "%g"), ("acc_R", "%g"),
@@ -77,7 +86,26 @@ for _row, (_flex, _values, _decs) in _T41.items():
 
 # Section 4.6: front-to-rear delay of the pulse test input, "0.35 sec".
 PUBLISHED.append(Published("Section 4.6 step input", "Pulse test", "time delay",
-                           0.35, "s", 2, ("delay",), 4))
+                           0.35, "s", 2, ("delay",), 4, echo="bogie_spacing / speed"))
+
+
+def input_only_value(p, quantity: tuple):
+    """What a chapter-4 quantity is from the inputs alone, without the model
+    (None where the inputs do not give it): a bending mode as an uncoupled
+    oscillator at its free-free frequency with the modal damping, the delay as
+    bogie spacing over speed. The reference for :attr:`Published.echo`."""
+    import math
+
+    from ..beam import mode_frequencies
+    kind, *args = quantity
+    if kind == "delay":
+        return p.bogie_spacing / p.speed
+    if kind != "mode" or args[0] not in ("bending1", "bending2"):
+        return None
+    f = mode_frequencies(p.first_bending_frequency, 2)[int(args[0][-1]) - 1]
+    w, z = 2 * math.pi * f, p.bending_damping
+    return {"frequency": f, "damping": z, "real": -z * w,
+            "imag": w * math.sqrt(1 - z * z)}[args[1]]
 
 
 @lru_cache(maxsize=None)

@@ -32,38 +32,60 @@ def _all_rows() -> list[dict]:
     stored = cache.load("scorecard-rows")
     if isinstance(stored, list) and stored:
         return stored
+    import sys
+    print("scorecard: no stored result for this version of the code: fitting the calibrated "
+          "constants and recomputing every entry (about half a minute)...", file=sys.stderr,
+          flush=True)
     from . import scorecard
 
     return scorecard.entries()
 
 
+#: The classes in the order the headline names them (railvib.thesis.scorecard.CLASSES).
+_CLASSES = ("prediction", "reprint", "echo", "derived", "erratum", "fitted")
+
+
 def headline(rows: list[dict] | None = None) -> dict:
     """Counts behind the book's one headline.
 
-    ``predictions``: distinct counted entries (not fitted, not an erratum,
-    not a reprint, not derived); ``ok`` and ``miss`` among them;
-    ``fitted``, ``errata`` (entries), ``derived`` (and how many of those are
-    within tolerance), ``reprints``, ``entries`` (all rows).
+    ``entries``; one count per class (``prediction``, ``reprint``, ``echo``,
+    ``derived``, ``erratum``, ``fitted``; they add up to ``entries``);
+    among the predictions ``ok`` and ``miss``, ``ok_forced`` (ok with no
+    chosen reading), ``ok_chosen`` (ok only with chosen readings),
+    ``by_reading`` (``{record: ok predictions relying on it}``) and
+    ``beyond_strict`` (ok only through the propagated uncertainty);
+    ``derived_ok`` (derived percentages within the strict rule).
     """
     rows = _all_rows() if rows is None else rows
-    pred = [r for r in rows if r["counted"]]
-    derived = [r for r in rows if r["derived"]]
-    return {"entries": len(rows), "predictions": len(pred),
-            "ok": sum(r["status"] == "ok" for r in pred),
-            "miss": sum(r["status"] == "miss" for r in pred),
-            "fitted": sum(r["status"] == "fitted" for r in rows),
-            "errata": sum(r["status"] == "erratum" for r in rows),
-            "reprints": sum(r["duplicate_of"] is not None for r in rows),
-            "derived": len(derived), "derived_ok": sum(r["status"] == "ok" for r in derived)}
+    pred = [r for r in rows if r["class"] == "prediction"]
+    ok = [r for r in pred if r["status"] == "ok"]
+    by_reading: dict = {}
+    for r in ok:
+        for rid in r["chosen_readings"]:
+            by_reading[rid] = by_reading.get(rid, 0) + 1
+    h = {"entries": len(rows), **{c: sum(r["class"] == c for r in rows) for c in _CLASSES},
+         "ok": len(ok), "miss": sum(r["status"] == "miss" for r in pred),
+         "ok_forced": sum(not r["chosen_readings"] for r in ok),
+         "ok_chosen": sum(bool(r["chosen_readings"]) for r in ok),
+         "by_reading": dict(sorted(by_reading.items(), key=lambda kv: (-kv[1], kv[0]))),
+         "beyond_strict": sum(r["beyond_strict"] for r in ok),
+         "derived_ok": sum(r["class"] == "derived" and r["status"] == "ok" for r in rows)}
+    return h
 
 
 def format_headline(h: dict | None = None) -> str:
     """The headline sentence."""
     h = headline() if h is None else h
-    return (f"{h['ok']} of {h['predictions']} distinct predictions within tolerance "
-            f"({h['miss']} miss); {h['fitted']} entries fitted, {h['errata']} errata, "
-            f"{h['reprints']} reprints and {h['derived']} derived percentages "
-            f"({h['derived_ok']} within tolerance) shown apart; {h['entries']} entries in all")
+    readings = ", ".join(f"{rid} {n}" for rid, n in h["by_reading"].items())
+    beyond = (f"{h['beyond_strict']} of them" if h["beyond_strict"] else "none")
+    return (f"{h['ok']} of {h['prediction']} predictions within tolerance: "
+            f"{h['ok_forced']} on forced readings alone, {h['ok_chosen']} resting on chosen "
+            f"readings" + (f" ({readings})" if readings else "") + f"; {h['miss']} miss; "
+            f"{beyond} within tolerance only through the propagated uncertainty of the "
+            f"calibrated constants. Apart: {h['fitted']} fitted, {h['reprint']} reprints, "
+            f"{h['erratum']} errata, {h['echo']} echoes of inputs, {h['derived']} derived "
+            f"percentages ({h['derived_ok']} within the strict rule); {h['entries']} entries "
+            "in all")
 
 
 def _fmt(value: float) -> str:
@@ -72,24 +94,25 @@ def _fmt(value: float) -> str:
     return f"{value:.3e}"
 
 
-def format_table(rows: list[dict]) -> str:
-    """Plain-text table of scorecard rows, with the headline of those rows."""
+def format_table(rows: list[dict], footer: str | None = None) -> str:
+    """Plain-text table of scorecard rows; ``footer`` (default: the headline
+    of those rows) closes it."""
     head = ["table", "row", "column", "thesis", "reproduced", "unit", "dev %", "allowed %",
-            "status", "notes"]
+            "status", "class", "notes"]
     body = []
     for r in rows:
         rel = "" if r["relative"] is None else f"{100 * r['relative']:+.1f}"
         allowed = f"{100 * r['allowed'] / abs(r['thesis']):.1f}" if r["thesis"] else ""
-        notes = r["errata"] + r["readings"] + r["hypotheses"]
-        flags = (["dup"] if r["duplicate_of"] else []) + (["derived"] if r["derived"] else [])
+        notes = r["errata"] + [f"{n}*" if n in r["chosen_readings"] else n
+                               for n in r["readings"]] + r["hypotheses"]
         body.append([r["table"], r["row"], r["column"], _fmt(r["thesis"]),
                      _fmt(r["reproduced"]), r["unit"], rel, allowed,
-                     r["status"] + ("" if not flags else f" ({', '.join(flags)})"),
-                     ",".join(notes)])
+                     r["status"] + (" (beyond strict)" if r["beyond_strict"] else ""),
+                     r["class"], ",".join(notes)])
     widths = [max(len(str(x)) for x in col) for col in zip(head, *body)]
     line = lambda cells: "  ".join(str(c).ljust(w) for c, w in zip(cells, widths)).rstrip()
     out = [line(head), line(["-" * w for w in widths])] + [line(b) for b in body]
-    out += ["", format_headline(headline(rows))]
+    out += ["", "notes: * marks a chosen reading", footer or format_headline(headline(rows))]
     return "\n".join(out)
 
 
@@ -137,10 +160,19 @@ def main(argv=None) -> int:
     if not rows and not args.json:
         print(why_empty(args.chapter, args.status))
         return 0
+    filters = "; ".join(f"{name} {', '.join(map(str, sorted(set(v))))}"
+                        for name, v in (("chapter", args.chapter), ("status", args.status)) if v)
     if args.summary:
-        print(format_headline(headline(rows)))
+        print(format_headline(headline(rows)) if not filters else
+              f"{filters}: " + format_headline(headline(rows)))
     elif args.json:
         print(json.dumps(rows, indent=1, ensure_ascii=False, allow_nan=False))
+    elif filters:
+        counts = {c: sum(r["class"] == c for r in rows) for c in _CLASSES}
+        shown = ", ".join(f"{n} {c}" for c, n in counts.items() if n)
+        print(format_table(rows, footer=f"{len(rows)} of {len(all_rows)} entries shown "
+                           f"({filters}): {shown}. The whole scorecard: "
+                           + format_headline(headline(all_rows))))
     else:
         print(format_table(rows))
     return 0

@@ -46,6 +46,12 @@ class Published:
         impossible value); such an entry is shown, judged, never counted.
     derived : bool
         Computed by the thesis from other printed numbers (chapter 9).
+    echo : str or None
+        The model inputs the printed number restates (e.g. the first bending
+        frequency): reproducing it tests the transcription, not the model.
+        Declared only where the inputs alone, without the model, give the
+        printed value within the strict rule (the chapter module's
+        ``input_only_value``; ``tests/test_scorecard.py`` checks it).
     """
 
     table: str
@@ -59,6 +65,7 @@ class Published:
     notes: tuple = ()
     erratum: str | None = None
     derived: bool = False
+    echo: str | None = None
 
     @property
     def key(self) -> str:

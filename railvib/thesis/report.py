@@ -12,23 +12,107 @@ import textwrap
 import pandas as pd
 
 __all__ = ["scorecard_frame", "side_by_side", "status_counts", "print_comparison",
-           "scorecard_figure", "calibration_frame", "STATUS_STYLE"]
+           "scorecard_figure", "calibration_frame", "STATUS_STYLE", "TIERS", "TIER_STYLE",
+           "tier", "tier_counts", "chosen_readings_frame", "propagated_frame", "folded_tables"]
+
+
+#: What a row is at a glance: the three tiers of a prediction, then the
+#: classes shown apart (railvib.thesis.scorecard.CLASSES).
+TIERS = ("ok (forced)", "ok (chosen)", "miss", "reprint", "echo", "derived", "erratum", "fitted")
+
+
+def tier(row: dict) -> str:
+    """``"ok (forced)"``, ``"ok (chosen)"`` (within tolerance only with a
+    chosen reading) or ``"miss"`` for a prediction; the class otherwise."""
+    if row["class"] != "prediction":
+        return row["class"]
+    if row["status"] == "miss":
+        return "miss"
+    return "ok (chosen)" if row["chosen_readings"] else "ok (forced)"
+
+
+def _notes(r: dict) -> str:
+    marked = [f"{n}*" if n in r["chosen_readings"] else n for n in r["readings"]]
+    return ", ".join(r["errata"] + marked + r["hypotheses"])
 
 
 def scorecard_frame(rows: list[dict]) -> pd.DataFrame:
-    """Scorecard rows as a DataFrame with a deviation in per cent."""
+    """Scorecard rows as a DataFrame: deviation and allowance in per cent (the
+    allowance split into its strict and propagated parts), status, tier, and
+    notes (a chosen reading marked ``*``)."""
     df = pd.DataFrame(rows)
     if df.empty:
         return df
     df["dev %"] = [None if r is None else 100 * r for r in df["relative"]]
-    df["allowed %"] = [100 * a / abs(t) if t else None for a, t in zip(df["allowed"], df["thesis"])]
-    df["notes"] = [", ".join(e + r + h) for e, r, h in
-                   zip(df["errata"], df["readings"], df["hypotheses"])]
+    pct = lambda a, t: 100 * a / abs(t) if t else None
+    df["allowed %"] = [pct(a, t) for a, t in zip(df["allowed"], df["thesis"])]
+    df["of which propagated %"] = [pct(sum(a["propagated"].values()), t) if a["propagated"]
+                                   else None for a, t in zip(df["allowance"], df["thesis"])]
+    df["tier"] = [tier(r) for r in rows]
+    df["notes"] = [_notes(r) for r in rows]
     df["depends on"] = [", ".join(d) for d in df["depends_on"]]
-    df["counted"] = ["yes" if c else ("reprint" if isinstance(d, str) else ("derived" if v else "no"))
-                     for c, d, v in zip(df["counted"], df["duplicate_of"], df["derived"])]
     return df[["chapter", "table", "row", "column", "thesis", "reproduced", "unit",
-               "dev %", "allowed %", "status", "counted", "depends on", "notes"]]
+               "dev %", "allowed %", "of which propagated %", "status", "tier",
+               "depends on", "notes"]]
+
+
+def tier_counts(rows: list[dict]) -> pd.DataFrame:
+    """Entries per chapter and tier (:data:`TIERS`), with a total row and column;
+    the tiers add up to the entries."""
+    df = pd.DataFrame({"chapter": [r["chapter"] for r in rows], "tier": [tier(r) for r in rows]})
+    out = (df.groupby(["chapter", "tier"]).size().unstack(fill_value=0)
+             .reindex(columns=list(TIERS), fill_value=0))
+    out.loc["all"] = out.sum()
+    out["entries"] = out.sum(axis=1)
+    return out
+
+
+def chosen_readings_frame(rows: list[dict]) -> pd.DataFrame:
+    """The readings chosen because they reproduce the entries: what each one
+    is, what it was chosen among, the entries computed with it and the
+    predictions within tolerance only with it."""
+    from . import errata
+    out = []
+    for rec in errata.by_kind("reading"):
+        if rec.basis != "chosen":
+            continue
+        used = [r for r in rows if rec.id in r["chosen_readings"]]
+        out.append({"reading": rec.id, "what": rec.title, "chosen among": rec.anchor,
+                    "used": rec.used, "entries": len(used),
+                    "predictions ok with it": sum(tier(r) == "ok (chosen)" for r in used)})
+    return pd.DataFrame(out).set_index("reading")
+
+
+def propagated_frame(rows: list[dict]) -> pd.DataFrame:
+    """The ok predictions that lie beyond the strict rule, with the parts of
+    their allowance (per cent of the printed value)."""
+    out = []
+    for r in rows:
+        if r["counted"] and r["beyond_strict"]:
+            scale = 100 / abs(r["thesis"])
+            out.append({"entry": r["key"], "dev %": 100 * r["relative"],
+                        "strict %": scale * r["allowance"]["strict"],
+                        **{f"{c} %": scale * v for c, v in r["allowance"]["propagated"].items()}})
+    return pd.DataFrame(out).set_index("entry") if out else pd.DataFrame()
+
+
+def folded_tables(rows: list[dict], decimals: int = 4) -> str:
+    """HTML: one ``<details>`` block per printed table, its summary line the
+    table's tier counts, inside it the table's rows (:func:`scorecard_frame`).
+    Display with ``IPython.display.HTML``; closed blocks keep the page short."""
+    import html as _html
+    blocks = []
+    for table in dict.fromkeys(r["table"] for r in rows):
+        sel = [r for r in rows if r["table"] == table]
+        counts = {t: sum(tier(r) == t for r in sel) for t in TIERS}
+        summary = ", ".join(f"{n} {t}" for t, n in counts.items() if n)
+        frame = scorecard_frame(sel).drop(columns=["chapter", "table"])
+        frame = frame.round({"thesis": decimals, "reproduced": decimals, "dev %": 2,
+                             "allowed %": 2, "of which propagated %": 2})
+        body = frame.to_html(index=False, na_rep="", border=0, classes="scorecard-table")
+        blocks.append(f"<details><summary><b>{_html.escape(table)}</b>: {summary}</summary>"
+                      f"{body}</details>")
+    return "\n".join(blocks)
 
 
 def side_by_side(rows: list[dict], table: str, decimals: int | None = 4) -> pd.DataFrame:
@@ -99,26 +183,34 @@ def _miss_label(r: dict) -> str:
     return f"{_shorten(r['column'], 15)} / {_shorten(r['row'], 13)}"
 
 
-def scorecard_figure(rows: list[dict], ncols: int = 5, clip: tuple = (1e-3, 1e3),
-                     panel_size: tuple = (2.6, 2.3)):
-    """One small panel per printed table: each entry's deviation against its allowance.
+#: Marker and colour of each tier in :func:`scorecard_figure`.
+TIER_STYLE = {
+    "ok (forced)": {"marker": "o", "color": "tab:green"},
+    "ok (chosen)": {"marker": "o", "color": "tab:orange"},
+    "miss": {"marker": "s", "color": "tab:red"},
+    "apart": {"marker": "o", "color": "0.6"},
+}
 
-    The x-axis of a panel runs over the table's entries in printed order; the
-    y-axis (logarithmic, shared) is ``|deviation| / allowed``, so the dashed
-    line at 1 is the tolerance and everything above it is outside. Markers
-    follow :data:`STATUS_STYLE` (ok, miss, fitted, erratum); reprints
-    (``duplicate_of`` set) are drawn hollow. Misses carry their column and
-    row in small text (both cut in the middle when long). Ratios outside
-    ``clip`` are drawn on its bounds (a fitted entry, reproduced exactly,
-    sits on the lower one). Each panel's title counts its counted ok and
-    miss entries and the entries not counted (fitted, errata, reprints,
-    derived).
+
+def scorecard_figure(rows: list[dict], ncols: int = 2, clip: tuple = (1e-3, 1e3),
+                     panel_size: tuple = (4.6, 2.6)):
+    """One panel per thesis chapter: each entry's deviation against its allowance,
+    coloured by tier.
+
+    The x-axis of a panel runs over the chapter's entries in printed order
+    (thin vertical lines separate its tables); the y-axis (logarithmic,
+    shared) is ``|deviation| / allowed``, so the dashed line at 1 is the
+    tolerance. Predictions are filled markers by tier (:data:`TIER_STYLE`: ok
+    on forced readings, ok only with a chosen reading, miss); entries shown
+    apart (reprints, echoes, derived, errata, fitted) are small hollow grey
+    markers. Ratios outside ``clip`` are drawn on its bounds. Each panel's
+    title counts its tiers; the misses are listed by name in the folded
+    tables below the figure on the scorecard page, not on the figure.
 
     Parameters
     ----------
     rows : list of dict
-        Scorecard rows (:func:`railvib.thesis.scorecard.entries`), in the
-        order they are to be drawn.
+        Scorecard rows (:func:`railvib.thesis.scorecard.entries`).
     ncols : int
         Panels per row of the grid.
     clip : tuple of float
@@ -139,56 +231,56 @@ def scorecard_figure(rows: list[dict], ncols: int = 5, clip: tuple = (1e-3, 1e3)
     lo, hi = clip
     if not 0 < lo < 1 < hi:
         raise ValueError(f"clip must satisfy 0 < low < 1 < high, got {clip!r}")
-    tables = list(dict.fromkeys(r["table"] for r in rows))
-    ncols = max(1, min(ncols, len(tables)))
-    nrows = math.ceil(len(tables) / ncols)
-    fig = Figure(figsize=(panel_size[0] * ncols, panel_size[1] * nrows + 0.6),
+    chapters = sorted(dict.fromkeys(r["chapter"] for r in rows))
+    ncols = max(1, min(ncols, len(chapters)))
+    nrows = math.ceil(len(chapters) / ncols)
+    fig = Figure(figsize=(panel_size[0] * ncols, panel_size[1] * nrows + 0.7),
                  layout="constrained")
     axes = fig.subplots(nrows, ncols, sharey=True, squeeze=False)
-    top = hi * 10 ** (0.45 * math.log10(hi / lo))       # headroom for the labels
     for k, ax in enumerate(axes.flat):
-        if k >= len(tables):
+        if k >= len(chapters):
             ax.set_visible(False)
             continue
-        table = tables[k]
-        sel = [r for r in rows if r["table"] == table]
+        sel = [r for r in rows if r["chapter"] == chapters[k]]
         ax.set_yscale("log")
-        ax.set_ylim(lo / 2, top)
+        ax.set_ylim(lo / 2, hi * 2)
         ax.set_xlim(-1, len(sel))
-        ax.axhspan(1.0, top, color="tab:red", alpha=0.05, lw=0)
+        ax.axhspan(1.0, hi * 2, color="tab:red", alpha=0.05, lw=0)
         ax.axhline(1.0, color="k", lw=0.7, ls="--")
+        previous = None
         for i, r in enumerate(sel):
-            ratio = abs(r["deviation"]) / r["allowed"]
-            y = min(max(ratio, lo), hi)
-            style = STATUS_STYLE[r["status"]]
-            hollow = r["duplicate_of"] is not None
-            ax.plot([i], [y], linestyle="none", marker=style["marker"], markersize=4,
-                    markeredgewidth=0.8, color=style["color"],
-                    markerfacecolor="none" if hollow else style["color"])
-            if r["status"] == "miss":
-                ax.annotate(_miss_label(r), (i, y), xytext=(0, 3), textcoords="offset points",
-                            rotation=90, ha="center", va="bottom", fontsize=4.5,
-                            color="tab:red", annotation_clip=False)
-        counted = [r for r in sel if r["counted"]]
-        n_ok = sum(r["status"] == "ok" for r in counted)
-        n_miss = sum(r["status"] == "miss" for r in counted)
-        rest = len(sel) - len(counted)
-        title = "\n".join(textwrap.wrap(table, 28))
-        tally = f"{n_ok} ok, {n_miss} miss" + (f"; {rest} not counted" if rest else "")
-        ax.set_title(f"{title}\n{tally}", fontsize=7)
+            if previous is not None and r["table"] != previous:
+                ax.axvline(i - 0.5, color="0.85", lw=0.5)
+            previous = r["table"]
+            y = min(max(abs(r["deviation"]) / r["allowed"], lo), hi)
+            t = tier(r)
+            if t in ("ok (forced)", "ok (chosen)", "miss"):
+                st = TIER_STYLE[t]
+                ax.plot([i], [y], linestyle="none", marker=st["marker"], markersize=4,
+                        color=st["color"])
+            else:
+                ax.plot([i], [y], linestyle="none", marker="o", markersize=3,
+                        markeredgewidth=0.6, color=TIER_STYLE["apart"]["color"],
+                        markerfacecolor="none")
+        counts = {t: sum(tier(r) == t for r in sel) for t in ("ok (forced)", "ok (chosen)",
+                                                              "miss")}
+        apart = len(sel) - sum(counts.values())
+        tally = ", ".join(f"{n} {t}" for t, n in counts.items() if n)
+        ax.set_title(f"chapter {chapters[k]}: {tally}" + (f"; {apart} apart" if apart else ""),
+                     fontsize=9)
         ax.set_xticks([])
-        ax.tick_params(axis="y", labelsize=6)
+        ax.tick_params(axis="y", labelsize=8)
         ax.grid(True, axis="y", which="major", alpha=0.25, lw=0.5)
     handles = [Line2D([], [], linestyle="none", marker=st["marker"], color=st["color"],
-                      markerfacecolor=st["color"], label=name)
-               for name, st in STATUS_STYLE.items()]
-    handles.append(Line2D([], [], linestyle="none", marker="o", color="0.3",
-                          markerfacecolor="none", label="reprint (hollow)"))
-    handles.append(Line2D([], [], color="k", lw=0.7, ls="--", label="tolerance"))
-    fig.legend(handles=handles, loc="outside upper center", ncols=len(handles), fontsize=8,
+                      markerfacecolor=st["color"] if name != "apart" else "none",
+                      label=name if name != "apart" else "shown apart (not counted)")
+               for name, st in TIER_STYLE.items()]
+    handles.append(Line2D([], [], color="k", lw=0.7, ls="--", label="allowance"))
+    fig.legend(handles=handles, loc="outside upper center", ncols=len(handles), fontsize=9,
                frameon=False)
-    fig.supylabel("|deviation| / allowed deviation", fontsize=9)
-    fig.supxlabel("entries of each table, in printed order", fontsize=9)
+    fig.supylabel("|deviation| / allowed deviation (-)", fontsize=10)
+    fig.supxlabel("entries of each chapter in printed order (tables separated by thin lines)",
+                  fontsize=10)
     return fig
 
 
@@ -200,8 +292,10 @@ def calibration_frame(cal=None, rows: list[dict] | None = None) -> pd.DataFrame:
 
     One row per constant of :data:`railvib.thesis.calibrations.CONSTANTS`:
     its value (SI), unit, the entry it was fitted to
-    (:data:`railvib.thesis.calibrations.FITTED`) and that entry's printed
-    and reproduced values. ``cal`` defaults to
+    (:data:`railvib.thesis.calibrations.FITTED`), that entry's printed
+    and reproduced values, and the constant's relative uncertainty implied
+    by that entry's printed precision
+    (:func:`railvib.thesis.scorecard.constant_uncertainties`, per cent). ``cal`` defaults to
     :func:`railvib.thesis.calibrations.thesis`, ``rows`` to
     :func:`railvib.thesis.scorecard.entries`.
     """
@@ -209,6 +303,7 @@ def calibration_frame(cal=None, rows: list[dict] | None = None) -> pd.DataFrame:
     cal = calibrations.thesis() if cal is None else cal
     rows = scorecard.entries() if rows is None else rows
     by_key = {r["key"]: r for r in rows}
+    u = scorecard.constant_uncertainties(scorecard.stored_dependencies())
     out = []
     for name in calibrations.CONSTANTS:
         key = calibrations.FITTED[name]
@@ -217,5 +312,6 @@ def calibration_frame(cal=None, rows: list[dict] | None = None) -> pd.DataFrame:
                     "unit": _UNITS.get(name, "m/s^2"), "fitted to": key,
                     "thesis": None if r is None else r["thesis"],
                     "reproduced": None if r is None else r["reproduced"],
-                    "entry unit": None if r is None else r["unit"]})
+                    "entry unit": None if r is None else r["unit"],
+                    "uncertainty %": 100 * u[name]})
     return pd.DataFrame(out).set_index("constant")

@@ -1,33 +1,58 @@
-"""Reproduction scorecard: every printed number railvib can compute, judged.
+r"""Reproduction scorecard: every printed number railvib can compute, judged.
 
 ``python -m railvib scorecard`` prints the table; ``--json`` emits a list of
 objects (strict JSON: ``null``, never ``NaN``) with the fields of
 :func:`entries`.
 
-How a status is earned
-----------------------
-* ``fitted``: the entry was used to choose a calibrated constant
-  (:data:`railvib.thesis.calibrations.FITTED`). Shown, never counted.
+One class per entry
+-------------------
+Every entry has exactly one ``class``, so the classes add up to the number
+of entries:
+
+* ``fitted``: used to choose a calibrated constant
+  (:data:`railvib.thesis.calibrations.FITTED`);
 * ``erratum``: the thesis provably contradicts itself here: an impossible
   printed value (the entry names the record), or two different printed
-  values of one quantity (every printing of it). Shown, never counted.
-* ``ok`` / ``miss``: within / outside the allowed deviation. The rule is 2 %
-  of the printed value or one unit of its last printed digit, whichever is
-  larger; 10 % only for an entry that *depends* on a calibrated constant.
+  values of one quantity (every printing of it);
+* ``reprint``: a later printing of a number printed before (``duplicate_of``),
+  or a number the model computes identically to an earlier prediction
+  (``identical_to``: the two model values differ by less than
+  :data:`IDENTICAL_SHARE` of the strict allowance, e.g. a deflection that the
+  structural-damping loop K_1 leaves unchanged);
+* ``echo``: restates model inputs (``echo_of``; :attr:`Published.echo`);
+* ``derived``: chapter 9's percentages, computed by the thesis from other
+  tables;
+* ``prediction``: everything else, the entries the headline counts.
 
-``depends_on`` is found by computation (:func:`dependencies`): each constant
-of :data:`railvib.thesis.calibrations.CONSTANTS` is raised by 1 % with the
-others held, every entry recomputed, and an entry depends on the constant
-if it moves by more than 1e-4 of its value (an elasticity above 0.01). The
-result is stored in ``dependencies.json`` beside this module (the
-perturbation takes about a minute); a test recomputes it and compares.
+How a status is earned
+----------------------
+``fitted`` and ``erratum`` entries have that status; every other entry is
+``ok`` or ``miss``: within or outside its ``allowed`` deviation, which is the
+strict rule (2 % of the printed value or one unit of its last printed digit,
+whichever is larger) plus the propagated uncertainty of the calibrated
+constants the entry depends on,
 
-A number printed twice (the same ``quantity``) is judged at every printing
-but counted once: later printings carry ``duplicate_of``. Chapter 9's
-percentages are ``derived`` from earlier tables: judged, not counted.
-``readings`` lists the reading records (chosen because they reproduce a
-table) an entry relies on; ``hypotheses`` the unproven explanations named
-for it (:mod:`railvib.thesis.errata`).
+.. math::
+
+    \text{allowed}_e = \text{strict}_e
+        + |v_e| \sum_i |\varepsilon_{e,i}|\, u_i, \qquad
+    u_i = \frac{\tfrac12 10^{-d_{F_i}} / |t_{F_i}|}{|\varepsilon_{F_i, i}|},
+
+where :math:`\varepsilon_{e,i}` is the elasticity of entry e to constant i
+(found by perturbation, :func:`dependencies`, stored in ``dependencies.json``),
+and :math:`u_i` the relative uncertainty of constant i implied by the printed
+precision of the entry :math:`F_i` it was fitted to (half a unit of its last
+digit :math:`d_{F_i}`, relative to its printed value :math:`t_{F_i}`, divided
+by that entry's elasticity to the constant). Chapter 9's derived percentages
+are judged by the strict rule alone. ``allowance`` shows the parts.
+
+Readings
+--------
+``readings`` lists the reading records an entry is computed with,
+``chosen_readings`` those whose basis is *chosen* (picked because they
+reproduce the entries, :mod:`railvib.thesis.errata`); an ``ok`` prediction
+with a chosen reading is counted apart in the headline. ``hypotheses`` names
+unproven explanations of a miss; they never change a status.
 """
 
 from __future__ import annotations
@@ -41,9 +66,10 @@ from ..params import VehicleParams, thesis_defaults
 from . import calibrations, ch4, ch5, ch6, ch7, ch8, ch9, cli, errata
 from .printed import Published
 
-__all__ = ["SOURCES", "published", "reproduce", "dependencies", "entries", "headline",
-           "format_table", "format_headline", "allowed_deviation", "DEPENDENCIES_FILE",
-           "PERTURBATION", "THRESHOLD", "main"]
+__all__ = ["SOURCES", "CLASSES", "published", "reproduce", "dependencies", "entries",
+           "headline", "format_table", "format_headline", "strict_allowance",
+           "constant_uncertainties", "allowance", "allowed_deviation", "DEPENDENCIES_FILE", "PERTURBATION",
+           "THRESHOLD", "IDENTICAL_SHARE", "main"]
 
 #: (printed entries, compute(p, quantity, cal)) of each chapter module.
 SOURCES = [(ch4.PUBLISHED, ch4.compute), (ch5.PUBLISHED, ch5.compute),
@@ -55,6 +81,11 @@ DEPENDENCIES_FILE = Path(__file__).with_name("dependencies.json")
 PERTURBATION = 0.01
 #: Relative change of an entry above which it depends on the constant.
 THRESHOLD = 1e-4
+#: Two model values closer than this share of the strict allowance are one
+#: prediction (the later entry is a ``reprint`` with ``identical_to``).
+IDENTICAL_SHARE = 1e-3
+#: The classes of :func:`entries`, each entry in exactly one.
+CLASSES = ("prediction", "reprint", "echo", "derived", "erratum", "fitted")
 
 
 def published(chapters=None) -> list[Published]:
@@ -78,16 +109,19 @@ def reproduce(p: VehicleParams, cal, entries_=None) -> dict:
 
 
 def dependencies(p: VehicleParams | None = None, cal=None, progress: bool = False) -> dict:
-    """``{key: [constant, ...]}``: the calibrated constants each entry depends on.
+    """``{key: {constant: elasticity}}``: the calibrated constants each entry
+    depends on and its elasticity to each.
 
-    Each constant is multiplied by ``1 + PERTURBATION`` (the others held)
-    and every entry recomputed; an entry depends on it if its relative change
-    exceeds :data:`THRESHOLD`.
+    Each constant of :data:`railvib.thesis.calibrations.CONSTANTS` is
+    multiplied by ``1 + PERTURBATION`` (the others held) and every entry
+    recomputed; an entry depends on the constant if its relative change
+    exceeds :data:`THRESHOLD`, and its elasticity is that change divided by
+    ``PERTURBATION`` (an entry printed as zero: the absolute change).
     """
     p = thesis_defaults() if p is None else p
     cal = calibrations.thesis() if cal is None else cal
     base = reproduce(p, cal)
-    deps = {k: [] for k in base}
+    deps = {k: {} for k in base}
     names = calibrations.CONSTANTS
     if progress:
         from tqdm.auto import tqdm
@@ -97,16 +131,20 @@ def dependencies(p: VehicleParams | None = None, cal=None, progress: bool = Fals
         for k, v in base.items():
             scale = abs(v) if v != 0 else 1.0
             if abs(moved[k] - v) > THRESHOLD * scale:
-                deps[k].append(name)
+                deps[k][name] = round((moved[k] - v) / scale / PERTURBATION, 6)
     return deps
 
 
 def stored_dependencies() -> dict:
-    """The dependencies stored in :data:`DEPENDENCIES_FILE`."""
+    """The elasticities stored in :data:`DEPENDENCIES_FILE`, ``{key: {constant: elasticity}}``."""
     if not DEPENDENCIES_FILE.exists():
         raise FileNotFoundError(f"{DEPENDENCIES_FILE} is missing: run "
                                 "'python -m railvib scorecard --update-dependencies'")
-    return json.loads(DEPENDENCIES_FILE.read_text())
+    stored = json.loads(DEPENDENCIES_FILE.read_text())
+    if any(not isinstance(v, dict) for v in stored.values()):
+        raise ValueError(f"{DEPENDENCIES_FILE} holds lists, not elasticities: run "
+                         "'python -m railvib scorecard --update-dependencies'")
+    return stored
 
 
 def write_dependencies(deps: dict) -> None:
@@ -114,12 +152,34 @@ def write_dependencies(deps: dict) -> None:
                                             sort_keys=True) + "\n")
 
 
-def allowed_deviation(entry: Published, calibrated: bool) -> float:
-    """Largest deviation accepted: 2 % or one unit of the last printed digit
-    (whichever is larger), 10 % for an entry that depends on a calibrated
-    constant."""
-    specified = max(0.02 * abs(entry.thesis), 10.0 ** (-entry.decimals))
-    return max(specified, 0.10 * abs(entry.thesis)) if calibrated else specified
+def strict_allowance(entry: Published) -> float:
+    """The strict rule: 2 % of the printed value or one unit of its last
+    printed digit, whichever is larger."""
+    return max(0.02 * abs(entry.thesis), 10.0 ** (-entry.decimals))
+
+
+def constant_uncertainties(elasticities: dict) -> dict:
+    """``{constant: u}``: the relative uncertainty of each calibrated constant
+    implied by the printed precision of the entry it was fitted to (half a
+    unit of its last digit over its value, divided by its elasticity to the
+    constant; module doc)."""
+    by_key = {e.key: e for e in published()}
+    out = {}
+    for name, key in calibrations.FITTED.items():
+        e, eps = by_key[key], elasticities.get(key, {}).get(name)
+        if not eps:
+            raise RuntimeError(f"{key} does not depend on {name}, the constant fitted to it")
+        out[name] = 0.5 * 10.0 ** (-e.decimals) / abs(e.thesis) / abs(eps)
+    return out
+
+
+def allowance(entry: Published, value: float, elasticities: dict, uncertainties: dict) -> dict:
+    """``{"strict": s, "propagated": {constant: part}, "total": s + sum}`` for
+    one entry (module doc); derived entries get the strict rule alone."""
+    strict = strict_allowance(entry)
+    parts = {} if entry.derived else {
+        name: abs(value) * abs(eps) * uncertainties[name] for name, eps in elasticities.items()}
+    return {"strict": strict, "propagated": parts, "total": strict + sum(parts.values())}
 
 
 def _kind_notes(entry, kind):
@@ -133,9 +193,24 @@ def _groups(entries_):
     return groups
 
 
+def allowed_deviation(entry: Published, value: float | None = None) -> float:
+    """The allowed deviation of ``entry`` at ``value`` (its printed value when
+    None): the strict rule plus the propagated part from the stored
+    elasticities (:func:`allowance`)."""
+    deps = stored_dependencies()
+    value = entry.thesis if value is None else float(value)
+    return allowance(entry, value, deps.get(entry.key, {}),
+                     constant_uncertainties(deps))["total"]
+
+
+def _chosen(entry) -> list[str]:
+    return [n for n in _kind_notes(entry, "reading") if errata.get(n).basis == "chosen"]
+
+
 def _rows(p, cal, deps) -> list[dict]:
     allp = published()
     values = reproduce(p, cal)
+    uncertainties = constant_uncertainties(deps)
     fitted = set(calibrations.FITTED.values())
     canonical, contradiction = {}, {}
     for quantity, group in _groups(allp).items():
@@ -147,31 +222,47 @@ def _rows(p, cal, deps) -> list[dict]:
                 raise RuntimeError(f"{[e.key for e in group]} print different values of one "
                                    "quantity but name no erratum record")
             contradiction[quantity] = ids[0]
-    rows = []
+    rows, predictions = [], []       # predictions so far: (entry, value), thesis order
     for e in allp:
         value = values[e.key]
-        depends = list(deps.get(e.key, []))
-        allowed = allowed_deviation(e, bool(depends))
+        elasticities = dict(deps.get(e.key, {}))
+        allow = allowance(e, value, elasticities, uncertainties)
         deviation = value - e.thesis
         errs = _kind_notes(e, "erratum")
+        dup = canonical[e.quantity] if canonical[e.quantity] != e.key else None
+        identical = None
         if e.key in fitted:
-            status = "fitted"
+            status = klass = "fitted"
         elif e.erratum is not None or e.quantity in contradiction:
-            status = "erratum"
+            status = klass = "erratum"
             errs = sorted(set(errs) | {e.erratum or contradiction[e.quantity]})
         else:
-            status = "ok" if abs(deviation) <= allowed else "miss"
-        dup = canonical[e.quantity] if canonical[e.quantity] != e.key else None
+            status = "ok" if abs(deviation) <= allow["total"] else "miss"
+            if dup is None and not e.derived and e.echo is None:
+                identical = next((f.key for f, w in predictions if f.unit == e.unit
+                                  and f.quantity[-1] == e.quantity[-1]
+                                  and abs(w - value) <= IDENTICAL_SHARE * min(
+                                      strict_allowance(f), strict_allowance(e))), None)
+            klass = ("reprint" if dup or identical else "echo" if e.echo
+                     else "derived" if e.derived else "prediction")
+            if klass == "prediction":
+                predictions.append((e, value))
         rows.append({
             "key": e.key, "chapter": e.chapter, "table": e.table, "row": e.row,
             "column": e.column, "thesis": e.thesis, "reproduced": value, "unit": e.unit,
             "deviation": deviation,
             "relative": deviation / e.thesis if e.thesis else None,
-            "allowed": allowed, "tolerance": "calibrated" if depends else "specified",
-            "depends_on": depends, "status": status,
-            "readings": _kind_notes(e, "reading"), "hypotheses": _kind_notes(e, "hypothesis"),
-            "errata": errs, "duplicate_of": dup, "derived": e.derived,
-            "counted": status in ("ok", "miss") and dup is None and not e.derived,
+            "allowed": allow["total"],
+            "allowance": {"strict": allow["strict"], "propagated": allow["propagated"]},
+            "beyond_strict": status == "ok" and abs(deviation) > allow["strict"],
+            "tolerance": "propagated" if allow["propagated"] else "strict",
+            "depends_on": sorted(elasticities), "elasticities": elasticities,
+            "status": status, "class": klass,
+            "readings": _kind_notes(e, "reading"), "chosen_readings": _chosen(e),
+            "hypotheses": _kind_notes(e, "hypothesis"),
+            "errata": errs, "duplicate_of": dup, "identical_to": identical,
+            "echo_of": e.echo, "derived": e.derived,
+            "counted": klass == "prediction",
         })
     return rows
 
@@ -203,9 +294,11 @@ def entries(chapters=None, status=None) -> list[dict]:
     -------
     list of dict
         Keys ``key, chapter, table, row, column, thesis, reproduced, unit,
-        deviation, relative, allowed, tolerance, depends_on, status, readings,
-        hypotheses, errata, duplicate_of, derived, counted``. ``relative`` is
-        None for a printed zero.
+        deviation, relative, allowed, allowance`` (``{"strict": s,
+        "propagated": {constant: part}}``), ``beyond_strict, tolerance,
+        depends_on, elasticities, status, class, readings, chosen_readings,
+        hypotheses, errata, duplicate_of, identical_to, echo_of, derived,
+        counted`` (module doc). ``relative`` is None for a printed zero.
     """
     return cli.select(copy.deepcopy(list(_thesis_rows())), chapters, status)
 
