@@ -265,9 +265,8 @@ def scorecard_figure(rows: list[dict], ncols: int = 2, clip: tuple = (1e-3, 1e3)
         counts = {t: sum(tier(r) == t for r in sel) for t in ("ok (forced)", "ok (chosen)",
                                                               "miss")}
         apart = len(sel) - sum(counts.values())
-        tally = ", ".join(f"{n} {t}" for t, n in counts.items() if n)
-        ax.set_title(f"chapter {chapters[k]}: {tally}" + (f"; {apart} apart" if apart else ""),
-                     fontsize=9)
+        parts = [f"{n} {t}" for t, n in counts.items() if n] + ([f"{apart} apart"] if apart else [])
+        ax.set_title(f"chapter {chapters[k]}: " + ", ".join(parts), fontsize=9)
         ax.set_xticks([])
         ax.tick_params(axis="y", labelsize=8)
         ax.grid(True, axis="y", which="major", alpha=0.25, lw=0.5)
