@@ -236,16 +236,20 @@ def test_invalid_inputs_raise(p, design_args, h2_const):
 
 @pytest.mark.parametrize("on", [False, True], ids=["C_1", "C_2"])
 def test_central_controller_near_the_optimum(hinf, on):
-    """gamma_opt is the Riccati optimum (c.hinf_gamma_opt), not the lowest level
-    at which sb10fd's controller still passes a norm test: 0.1 % above it the
-    central controller exists, is stable and reaches the level (norm by a
-    frequency search here, ab13dd in the code)."""
+    """gamma_opt is the Riccati optimum (c.hinf_gamma_opt, a bracket of relative
+    width rtol whose upper end is returned), not the lowest level at which
+    sb10fd's controller still passes a norm test. 0.5 % above it the central
+    controller exists, is stable and reaches the level (norm by a frequency
+    search here, ab13dd in the code). Closer than about 0.2 % sb10fd's own
+    round-off (a few 1e-6 of the level) can exceed the level's slack."""
     d = hinf[on]
     ncon = len(d.controller.output_labels)
-    K, gamma, gamma_opt = c.hinf_synthesis(d.plant, 3, ncon, margin=1.001)
-    assert gamma_opt == d.gamma_opt == c.hinf_gamma_opt(d.plant, 3, ncon)
+    fine = c.hinf_gamma_opt(d.plant, 3, ncon, rtol=1e-9)
+    assert d.gamma_opt * (1 - 1e-6) <= fine <= d.gamma_opt
+    K, gamma, gamma_opt = c.hinf_synthesis(d.plant, 3, ncon, margin=1.005)
+    assert gamma_opt == d.gamma_opt
     cl = d.plant.lft(K, ncon, 3)
     cl = control.ss(cl.A, cl.B, cl.C, cl.D)
     assert _stable(cl)
     norm = norms.hinf_norm(cl, "peak")
-    assert gamma_opt * (1 - 1e-6) <= norm <= gamma * (1 + 1e-6)
+    assert fine * (1 - 1e-9) <= norm <= gamma * (1 + 1e-6)

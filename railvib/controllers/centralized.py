@@ -52,13 +52,16 @@ measurements scaled to unit D12'D12 and D21 D21' diagonals, residuals
 checked); ``control.h2syn`` on the unscaled plant returns a visibly
 different, less accurate controller (its left acceleration differs by about
 2 %; with halved V it even destabilises the loop), so it serves only as a
-cross-check on a scaled plant. :func:`hinf_synthesis` bisects gamma with
-slycot ``sb10fd`` (fixed-gamma central controller), accepting a level only
-when the closed loop is stable and its norm is below it, and returns the
-controller 1 % above the optimum (``control.hinfsyn`` finds the same optimum
-in 2-7 s but returns a controller with a pole near -1e9 rad/s).
-Both guard the python-control traps with ``ValueError``: discrete plants,
-D11 != 0 (H2), D12 = 0 or rank-deficient D12 / D21. Controllers follow
+cross-check on a scaled plant. :func:`hinf_gamma_opt` finds the optimal level by
+bisection on the Riccati existence conditions (Zhou, Doyle & Glover);
+:func:`hinf_synthesis` returns slycot ``sb10fd``'s central controller 1 %
+above it, checked by its closed-loop norm (``control.hinfsyn`` is not used:
+the level it returns is wrong on some plants). :func:`hinf_lmi` is the LMI
+route of the thesis (Scherer, Gahinet & Chilali's change of variables, one
+LMI solved by Clarabel, the controller rebuilt explicitly and checked the
+same way); it accepts unstable plants that are stabilizable and
+detectable. All guard the python-control traps with ``ValueError``:
+discrete plants, D11 != 0 (H2), D12 = 0 or rank-deficient D12 / D21. Controllers follow
 u = K y_m; they are renamed to read the true accelerations ``acc_L, acc_C,
 acc_R`` when closed around the vehicle (the sensor noise enters only the
 design).
@@ -438,47 +441,367 @@ def h2_synthesis(P: control.StateSpace, nmeas: int, ncon: int):
 
 
 def _sb10fd(Ps, nmeas, ncon, gamma):
-    """Central controller at fixed gamma (slycot sb10fd) and whether it is
-    admissible: sb10fd succeeded, the closed loop is stable and its
-    H-infinity norm is below gamma. sb10fd alone is not enough: below the
-    optimum it often returns a controller that destabilises the loop."""
+    """Central controller of slycot ``sb10fd`` at level ``gamma`` on the
+    scaled plant ``Ps``, or None when sb10fd reports the level infeasible."""
     import slycot
     n, m, npp = Ps.nstates, Ps.ninputs, Ps.noutputs
     try:
         Ak, Bk, Ck, Dk, _ = slycot.sb10fd(n, m, npp, ncon, nmeas, gamma,
                                           np.asarray(Ps.A), np.asarray(Ps.B),
                                           np.asarray(Ps.C), np.asarray(Ps.D))
-    except Exception:          # slycot raises on infeasible gamma
-        return None, False
-    K = control.ss(Ak, Bk, Ck, Dk)
-    cl = Ps.lft(K, ncon, nmeas)
-    A = np.asarray(cl.A, float)
-    if not np.all(np.isfinite(A)) or np.linalg.eigvals(A).real.max() >= 0:
-        return K, False
-    norm = float(control.linfnorm(assess.balance(cl))[0])
-    return K, bool(norm < gamma * (1 + 1e-6))
+    except Exception:          # slycot raises on an infeasible gamma
+        return None
+    return control.ss(Ak, Bk, Ck, Dk)
+
+
+#: Relative slack allowed between a controller's closed-loop H-infinity norm
+#: and the level it is returned with (the norm itself is computed to about
+#: 1e-10 by ``ab13dd``; the slack only absorbs that).
+HINF_NORM_RTOL = 1e-6
+
+
+def _closed_loop_check(P, K, nmeas, ncon, gamma, what):
+    """Closed loop ``Fl(P, K)``: raise ArithmeticError with the numbers unless
+    it is stable and its H-infinity norm is at most ``gamma (1 + HINF_NORM_RTOL)``;
+    return the norm."""
+    from ..norms import hinf_norm
+    cl = P.lft(K, ncon, nmeas)
+    Acl = np.asarray(cl.A, float)
+    if not np.all(np.isfinite(Acl)):
+        raise ArithmeticError(f"{what}: the closed loop at gamma = {gamma:.8g} has "
+                              "non-finite entries")
+    abscissa = float(np.linalg.eigvals(Acl).real.max()) if Acl.size else -np.inf
+    if abscissa >= 0:
+        raise ArithmeticError(f"{what} does not stabilise the plant at gamma = {gamma:.8g} "
+                              f"(closed-loop spectral abscissa {abscissa:.3g} rad/s)")
+    norm = hinf_norm(control.ss(cl.A, cl.B, cl.C, cl.D))
+    if not norm <= gamma * (1 + HINF_NORM_RTOL):
+        raise ArithmeticError(f"{what}: closed-loop H-infinity norm {norm:.8g} exceeds "
+                              f"gamma = {gamma:.8g} (ratio {norm / gamma:.8f})")
+    return norm
+
+
+def _pbh_check(A, B2, C2):
+    """ValueError unless (A, B2) is stabilizable and (C2, A) detectable (PBH
+    rank test at every eigenvalue with a non-negative real part)."""
+    n = A.shape[0]
+    scale = max(np.linalg.norm(A, 2), 1e-300)
+    for lam in np.linalg.eigvals(A):
+        if lam.real < -1e-9 * scale:
+            continue
+        M = A - lam * np.eye(n)
+        for name, pencil, side in (("(A, B2) is not stabilizable", np.hstack([M, B2]),
+                                    "control inputs"),
+                                   ("(C2, A) is not detectable", np.vstack([M, C2]),
+                                    "measurements")):
+            s_min = np.linalg.svd(pencil, compute_uv=False)[-1]
+            if s_min <= 1e-9 * max(scale, np.linalg.norm(pencil, 2)):
+                raise ValueError(f"{name}: the mode at {lam:.6g} rad/s is not reached from "
+                                 f"the {side}; no controller can stabilise the plant")
+
+
+def _balancing_transformation(Wc, Wo, ridge):
+    """``(T, T^-1, sigma)`` with ``T^-1 Wc T^-T = T' Wo T = diag(sigma)`` for
+    Wc, Wo >= 0 (Laub's square-root method). A ridge of ``ridge`` times the
+    larger trace keeps the Cholesky factors defined when either matrix is
+    singular (modes that one of them does not see)."""
+    n = Wc.shape[0]
+    eps = ridge * max(np.trace(Wc), np.trace(Wo), 1e-300)
+    Lc = np.linalg.cholesky(0.5 * (Wc + Wc.T) + eps * np.eye(n))
+    Lo = np.linalg.cholesky(0.5 * (Wo + Wo.T) + eps * np.eye(n))
+    U, sigma, Vt = np.linalg.svd(Lo.T @ Lc)
+    T = Lc @ Vt.T / np.sqrt(sigma)[None, :]
+    Ti = (U / np.sqrt(sigma)[None, :]).T @ Lo.T
+    return T, Ti, sigma
+
+
+def _normalized_plant(P, nmeas, ncon):
+    """The plant in the coordinates both H-infinity routes work in.
+
+    Controls and measurements transformed so that ``D12'D12 = I`` and
+    ``D21 D21' = I`` (``u = Su u'``, ``y' = Sy y``); D22 set aside (a loop
+    shift restores it; gamma does not depend on it); states first balanced by
+    ``scipy.linalg.matrix_balance`` and then put in the balanced realisation
+    of the shifted system ``(A - alpha I, [B1 B2], [C1; C2])`` with ``alpha =
+    max(0, max Re lambda(A) + rho(A) / 2)``, so that an unstable A is handled
+    as a stable one. Every step is a change of coordinates: gamma and the set
+    of achievable closed loops are invariant. Returns a dict of the scaled
+    matrices and ``Su``, ``Sy``, ``D22`` (original units)."""
+    A, B1, B2, C1, C2, D11, D12, D21, D22 = _partition(P, nmeas, ncon)
+    n = A.shape[0]
+    if n == 0:
+        raise ValueError("the generalized plant has no states")
+    _pbh_check(A, B2, C2)
+    Su = np.real(sla.inv(sla.sqrtm(D12.T @ D12)))
+    Sy = np.real(sla.inv(sla.sqrtm(D21 @ D21.T)))
+    B2, D12, C2, D21 = B2 @ Su, D12 @ Su, Sy @ C2, Sy @ D21
+    # The plant mixes N, V, m and m/s^2: equalise the row and column norms of
+    # A first, or the Gramians below lose most of their digits.
+    _, (d, _) = sla.matrix_balance(A, permute=False, separate=True)
+    A, B1, B2 = A * d[None, :] / d[:, None], B1 / d[:, None], B2 / d[:, None]
+    C1, C2 = C1 * d[None, :], C2 * d[None, :]
+    ev = np.linalg.eigvals(A)
+    # shift so that every mode of A - alpha I decays at least at rho(A) / 2:
+    # with smaller shifts the Gramians of an unstable plant are dominated by its
+    # slowest shifted mode and the fixed-level LMI loses its margin sooner
+    alpha = max(0.0, float(ev.real.max() + 0.5 * np.abs(ev).max()))
+    As = A - alpha * np.eye(n)
+    B, C = np.hstack([B1, B2]), np.vstack([C1, C2])
+    T, Ti, _ = _balancing_transformation(sla.solve_continuous_lyapunov(As, -B @ B.T),
+                                         sla.solve_continuous_lyapunov(As.T, -C.T @ C), 1e-12)
+    nw, nz = B1.shape[1], C1.shape[0]
+    Ab, Bb, Cb = Ti @ A @ T, Ti @ B, C @ T
+    return dict(A=Ab, B1=Bb[:, :nw], B2=Bb[:, nw:], C1=Cb[:nz], C2=Cb[nz:], D11=D11,
+                D12=D12, D21=D21, D22=D22, Su=Su, Sy=Sy)
+
+
+def _parrott_bound(m):
+    """``max(sigma_max(U_perp' D11), sigma_max(D11 V_perp))``: no controller
+    reaches a level at or below it (D11 + D12 Dk D21 cannot be made smaller)."""
+    D11, D12, D21 = m["D11"], m["D12"], m["D21"]
+    if not D11.size:
+        return 0.0
+    Up = sla.null_space(D12.T)          # orthogonal complement of range(D12)
+    Vp = sla.null_space(D21)            # complement of the row space of D21
+    b = [np.linalg.norm(Up.T @ D11, 2) if Up.size else 0.0,
+         np.linalg.norm(D11 @ Vp, 2) if Vp.size else 0.0]
+    return float(max(b))
+
+
+def _hinf_riccati(A, B, Q, R, S):
+    """Stabilising solution X >= 0 of ``A'X + XA - (XB + S) R^-1 (B'X + S') + Q
+    = 0`` (R symmetric, nonsingular, indefinite), or None when there is none:
+    the solver fails, the residual is not small, the closed-loop Hamiltonian
+    matrix ``A - B R^-1 (B'X + S')`` is not Hurwitz or X is not semidefinite."""
+    try:
+        X = sla.solve_continuous_are(A, B, Q, R, s=S)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    if not np.all(np.isfinite(X)):
+        return None
+    X = 0.5 * (X + X.T)
+    G = np.linalg.solve(R, B.T @ X + S.T)
+    residual = A.T @ X + X @ A - (X @ B + S) @ G + Q
+    scale = 2 * np.linalg.norm(A.T @ X) + np.linalg.norm((X @ B + S) @ G) + np.linalg.norm(Q)
+    if not np.linalg.norm(residual) <= 1e-8 * max(scale, 1e-300):
+        return None
+    if np.linalg.eigvals(A - B @ G).real.max() >= 0:
+        return None
+    # semidefinite up to round-off: relative to X, or to the size ||Q|| / ||A||
+    # the data give it (X may be exactly zero, e.g. a trivial filtering problem)
+    floor = 1e-10 * max(np.linalg.norm(X, 2),
+                        np.linalg.norm(Q, 2) / max(2 * np.linalg.norm(A, 2), 1e-300))
+    if np.linalg.eigvalsh(X).min() < -floor:
+        return None
+    return X
+
+
+def _riccati_solutions(m, gamma):
+    """``(X_inf, Y_inf)`` of the normalized plant ``m`` at level ``gamma``
+    (stabilising, semidefinite; see :func:`hinf_gamma_opt`, Notes), or None
+    when gamma is not above the Parrott bound or either does not exist. The
+    formulas hold for any D12, D21 of full rank (not only normalised ones)."""
+    A, B1, B2, C1, C2, D11, D12, D21 = (m[k] for k in ("A", "B1", "B2", "C1", "C2", "D11",
+                                                       "D12", "D21"))
+    nw, nz, nu, ny = B1.shape[1], C1.shape[0], B2.shape[1], C2.shape[0]
+    if not gamma > _parrott_bound(m):
+        return None
+    D1_ = np.hstack([D11, D12])
+    R = D1_.T @ D1_ - sla.block_diag(gamma ** 2 * np.eye(nw), np.zeros((nu, nu)))
+    X = _hinf_riccati(A, np.hstack([B1, B2]), C1.T @ C1, R, C1.T @ D1_)
+    if X is None:
+        return None
+    D_1 = np.vstack([D11, D21])
+    Rt = D_1 @ D_1.T - sla.block_diag(gamma ** 2 * np.eye(nz), np.zeros((ny, ny)))
+    Y = _hinf_riccati(A.T, np.vstack([C1, C2]).T, B1 @ B1.T, Rt, B1 @ D_1.T)
+    if Y is None:
+        return None
+    return X, Y
+
+
+def _spectral_radius_product(X, Y):
+    """rho(XY) for X, Y >= 0, as the largest eigenvalue of the symmetric
+    X^(1/2) Y X^(1/2) (more accurate than the eigenvalues of XY)."""
+    w, V = np.linalg.eigh(X)
+    root = (V * np.sqrt(np.clip(w, 0, None))) @ V.T
+    return float(np.linalg.eigvalsh(root @ Y @ root).max())
+
+
+def _riccati_conditions(m, gamma):
+    """Whether level ``gamma`` is achievable on the normalized plant ``m``
+    (Zhou, Doyle & Glover 1996, Theorem 17.9 / section 17.3 for D11 != 0):
+    gamma above the Parrott bound, stabilising X_inf >= 0 and Y_inf >= 0,
+    rho(X_inf Y_inf) < gamma^2."""
+    sol = _riccati_solutions(m, gamma)
+    return sol is not None and _spectral_radius_product(*sol) < gamma ** 2
+
+
+def hinf_gamma_opt(P: control.StateSpace, nmeas: int, ncon: int, rtol: float = 1e-6) -> float:
+    r"""Optimal H-infinity level of a generalized plant by the Riccati existence
+    conditions.
+
+    A level :math:`\gamma` is achievable by a stabilising controller
+    ``u = K y`` if and only if, on the plant normalised to
+    :math:`D_{12}^T D_{12} = I`, :math:`D_{21} D_{21}^T = I` (D22 set aside:
+    :math:`\gamma` does not depend on it),
+
+    * :math:`\gamma > \max(\bar\sigma(U_\perp^T D_{11}),\ \bar\sigma(D_{11} V_\perp))`
+      (Parrott bound; :math:`U_\perp`, :math:`V_\perp` orthonormal complements
+      of the range of :math:`D_{12}` and of the row space of :math:`D_{21}`);
+    * the two H-infinity Riccati equations have stabilising solutions
+      :math:`X_\infty \succeq 0`, :math:`Y_\infty \succeq 0`;
+    * :math:`\rho(X_\infty Y_\infty) < \gamma^2`.
+
+    The level is bisected on these conditions.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Continuous-time generalized plant; the last ``ncon`` inputs are the
+        controls, the last ``nmeas`` outputs the measurements. D12 must have
+        full column rank, D21 full row rank; (A, B2) stabilizable and (C2, A)
+        detectable (A itself may be unstable).
+    nmeas, ncon : int
+        Number of measurements and of controls.
+    rtol : float
+        Relative width of the final bracket.
+
+    Returns
+    -------
+    float
+        The upper end ``hi`` of the final bracket ``[lo, hi]``: ``hi``
+        satisfies the conditions, ``lo`` does not, and ``hi - lo <= rtol * hi``;
+        so the true optimum lies in ``[(1 - rtol) hi, hi]``.
+
+    Raises
+    ------
+    ValueError
+        Discrete-time plant, D12 = 0 or rank deficient, D21 rank deficient,
+        an unstabilizable or undetectable plant (PBH test, named), rtol not
+        in (0, 0.1).
+    ArithmeticError
+        No level up to 2^60 times the first trial satisfies the conditions
+        (e.g. a plant that violates the imaginary-axis rank conditions).
+
+    See Also
+    --------
+    hinf_synthesis : the central controller at a margin above this level.
+    hinf_lmi_gamma : the same optimum by an LMI (a cross-check).
+
+    Notes
+    -----
+    With :math:`D_{1\bullet} = [D_{11}\ D_{12}]`,
+    :math:`D_{\bullet 1} = [D_{11};\ D_{21}]`, :math:`B = [B_1\ B_2]`,
+    :math:`C = [C_1;\ C_2]` and the indefinite
+
+    .. math::
+
+        R = D_{1\bullet}^T D_{1\bullet} - \begin{bmatrix}\gamma^2 I & 0\\ 0 & 0\end{bmatrix},
+        \qquad
+        \tilde R = D_{\bullet 1} D_{\bullet 1}^T - \begin{bmatrix}\gamma^2 I & 0\\ 0 & 0\end{bmatrix},
+
+    :math:`X_\infty` solves
+    :math:`A^T X + X A - (X B + C_1^T D_{1\bullet}) R^{-1} (B^T X + D_{1\bullet}^T C_1)
+    + C_1^T C_1 = 0` with :math:`A - B R^{-1}(B^T X + D_{1\bullet}^T C_1)`
+    Hurwitz, and :math:`Y_\infty` the dual equation in
+    :math:`(A^T, C^T, B_1 B_1^T, \tilde R, B_1 D_{\bullet 1}^T)` (Zhou, Doyle
+    & Glover 1996, chapter 17; the general case D12'C1 != 0, B1 D21' != 0).
+    Each solution of ``scipy.linalg.solve_continuous_are`` is accepted only
+    with a relative residual below 1e-8, a Hurwitz closed-loop Hamiltonian
+    matrix and eigenvalues above -1e-10 times its largest. The plant is
+    first put in balanced coordinates (a state transformation; see
+    ``_normalized_plant``). The conditions are monotone in gamma; the
+    imaginary-axis rank conditions of the standard problem are assumed.
+    """
+    if not (0 < rtol < 0.1):
+        raise ValueError(f"rtol must be in (0, 0.1), got {rtol!r}")
+    m = _normalized_plant(P, nmeas, ncon)
+    lo = _parrott_bound(m)
+    hi = max(2 * lo, 1.0)
+    for _ in range(61):
+        if _riccati_conditions(m, hi):
+            break
+        lo, hi = hi, 2 * hi
+    else:
+        raise ArithmeticError("no level satisfies the H-infinity Riccati conditions; "
+                              "check the imaginary-axis rank conditions of the plant")
+    while hi - lo > rtol * hi:
+        # geometric steps while the bracket spans decades (gamma may be tiny)
+        if lo == 0.0:
+            mid = 0.5 * hi
+        elif hi > 4 * lo:
+            mid = math.sqrt(lo * hi)
+        else:
+            mid = 0.5 * (lo + hi)
+        if _riccati_conditions(m, mid):
+            hi = mid
+        else:
+            lo = mid
+    return float(hi)
 
 
 def hinf_synthesis(P: control.StateSpace, nmeas: int, ncon: int, margin: float = 1.01,
-                   rtol: float = 1e-4):
-    """Suboptimal H-infinity controller, ``u = K y``.
+                   rtol: float = 1e-6):
+    r"""Suboptimal central H-infinity controller, ``u = K y``.
 
-    The optimal level gamma_opt is found by bisection on the central
-    controller of slycot ``sb10fd`` (fixed gamma, ~1 ms per call), accepting
-    a gamma only if the closed loop is stable and its norm (``ab13dd``) is
-    below it; then the controller at ``margin * gamma_opt`` is returned
-    (right at the optimum the central controller has a pole near -1e9 rad/s;
-    1 % above it, as MATLAB's default gamma tolerance, the loop is well
-    conditioned). Controls and measurements are scaled to unit D12 columns /
-    D21 rows and the states balanced (gamma is invariant). ``control.hinfsyn``
-    reaches the same gamma_opt but in 2-7 s and with the ill-conditioned
-    controller, so it is not used.
+    The optimal level comes from the Riccati existence conditions
+    (:func:`hinf_gamma_opt`); the controller is the central one of slycot
+    ``sb10fd`` at :math:`\gamma = \text{margin}\cdot\gamma_{opt}` (right at
+    the optimum the central controller is singular; a margin of 1 %, as
+    MATLAB's default gamma tolerance, gives a well-conditioned loop).
 
-    Returns ``(K, gamma, gamma_opt)``: K a StateSpace in the original units,
-    gamma the level it guarantees (``margin * gamma_opt``).
+    Parameters
+    ----------
+    P : control.StateSpace
+        Continuous-time generalized plant (last ``ncon`` inputs the
+        controls, last ``nmeas`` outputs the measurements); D22 may be
+        nonzero.
+    nmeas, ncon : int
+        Number of measurements and of controls.
+    margin : float
+        Level over the optimum, > 1.
+    rtol : float
+        Bracket tolerance of :func:`hinf_gamma_opt`.
+
+    Returns
+    -------
+    K : control.StateSpace
+        The controller in the original units (n states).
+    gamma : float
+        ``margin * gamma_opt``, the level K is checked against.
+    gamma_opt : float
+        :func:`hinf_gamma_opt` of P.
+
+    Raises
+    ------
+    ValueError
+        As :func:`hinf_gamma_opt`; ``margin <= 1``.
+    ArithmeticError
+        sb10fd fails at gamma, or its controller does not stabilise the plant
+        or exceeds gamma by more than ``HINF_NORM_RTOL`` (the message gives
+        the numbers).
+
+    See Also
+    --------
+    hinf_gamma_opt, hinf_lmi
+
+    Notes
+    -----
+    The closed loop :math:`F_l(P, K)` is checked: stable and
+
+    .. math::
+
+        \|F_l(P, K)\|_\infty \le \gamma\,(1 + 10^{-6})
+
+    by ``ab13dd`` (:func:`railvib.norms.hinf_norm`). For sb10fd the controls
+    and measurements are scaled to unit D12 columns / D21 rows and the
+    states balanced by ``scipy.linalg.matrix_balance`` (gamma and the central
+    controller are invariant). ``control.hinfsyn`` is not used: the level it
+    returns is wrong on some plants, and it is slower.
     """
     if not (math.isfinite(margin) and margin > 1):
         raise ValueError(f"margin must be > 1, got {margin!r}")
+    gamma_opt = hinf_gamma_opt(P, nmeas, ncon, rtol)
     A, B1, B2, C1, C2, D11, D12, D21, D22 = _partition(P, nmeas, ncon)
     Su, Sy = _scalings(D12, D21)
     Bs = np.hstack([B1, B2 @ Su])
@@ -487,228 +810,290 @@ def hinf_synthesis(P: control.StateSpace, nmeas: int, ncon: int, margin: float =
     # Balance the state coordinates (the plant mixes N, V and m/s^2 scales).
     _, (d, _) = sla.matrix_balance(A, permute=False, separate=True)
     Ps = control.ss(A * d[None, :] / d[:, None], Bs / d[:, None], Cs * d[None, :], Ds)
-    lo = float(np.linalg.norm(D11, 2)) if D11.size else 0.0
-    hi = max(2 * lo, 1.0)
-    for _ in range(60):
-        if _sb10fd(Ps, nmeas, ncon, hi)[1]:
-            break
-        lo, hi = hi, 2 * hi
-    else:
-        raise ArithmeticError("no admissible H-infinity controller found")
-    while hi - lo > rtol * hi:
-        mid = 0.5 * (lo + hi)
-        if _sb10fd(Ps, nmeas, ncon, mid)[1]:
-            hi = mid
-        else:
-            lo = mid
-    gamma = margin * hi
-    K, ok = _sb10fd(Ps, nmeas, ncon, gamma)
-    if not ok:
-        raise ArithmeticError(f"controller at gamma = {gamma:.4g} is not admissible")
+    gamma = margin * gamma_opt
+    K = _sb10fd(Ps, nmeas, ncon, gamma)
+    if K is None:
+        raise ArithmeticError(f"sb10fd finds no central controller at gamma = {gamma:.8g} "
+                              f"({margin:g} x gamma_opt = {gamma_opt:.8g})")
     Ak, Bk, Ck, Dk = (np.asarray(M, float) for M in (K.A, K.B, K.C, K.D))
-    return control.ss(Ak, Bk @ Sy, Su @ Ck, Su @ Dk @ Sy), float(gamma), float(hi)
+    K = control.ss(Ak, Bk @ Sy, Su @ Ck, Su @ Dk @ Sy)
+    _closed_loop_check(P, K, nmeas, ncon, gamma, "the central controller (sb10fd)")
+    return K, float(gamma), float(gamma_opt)
+
+
+__all__ += ["hinf_gamma_opt", "HINF_NORM_RTOL"]
 
 
 # ---------------------------------------------------------------------------
-# H-infinity synthesis by LMI (Gahinet & Apkarian 1994)
+# H-infinity synthesis by LMI (Scherer, Gahinet & Chilali 1997)
 # ---------------------------------------------------------------------------
 
-_LMI_OPTS = dict(max_threads=1, tol_gap_abs=1e-7, tol_gap_rel=1e-7, tol_feas=1e-8)
+#: Clarabel settings of the level minimisation and of the solve at a fixed
+#: level. The margin t of the latter is absolute and can be as small as 1e-4
+#: at 1 % above the optimum on a nearly unstabilisable plant, hence tight gaps.
+_LMI_MIN_OPTS = dict(max_threads=1, tol_gap_abs=1e-6, tol_gap_rel=1e-6, tol_feas=1e-8)
+_LMI_FIX_OPTS = dict(max_threads=1, tol_gap_abs=1e-8, tol_gap_rel=1e-6, tol_feas=1e-9)
+#: Bound on trace(X)/n and trace(Y)/n at a fixed level (normalised plant): the
+#: margin t is bounded anyway, but without it the solver drifts to large X, Y.
+_LMI_TRACE_BOUND = 1e4
 
 
-def _lmi_coordinates(P, nmeas, ncon):
-    """The plant in the coordinates the LMIs are solved in: D22 set aside
-    (loop shift), controls and measurements transformed so that D12'D12 = I
-    and D21 D21' = I (u = Su u', y' = Sy y; gamma is invariant), and the
-    states first balanced (:func:`railvib.assess.balance`) and then put in
-    the open-loop balanced realisation of (A, [B1 B2], [C1; C2]) (a state
-    transformation; gamma is invariant)."""
-    A, B1, B2, C1, C2, D11, D12, D21, D22 = _partition(P, nmeas, ncon)
-    n = A.shape[0]
-    if n == 0:
-        raise ValueError("the generalized plant has no states")
-    if np.linalg.eigvals(A).real.max() >= 0:
-        raise ValueError("hinf_lmi needs a stable generalized plant A (the chapter-8 plants "
-                         "are); its state scaling uses the open-loop Gramians")
-    Su = np.real(sla.inv(sla.sqrtm(D12.T @ D12)))
-    Sy = np.real(sla.inv(sla.sqrtm(D21 @ D21.T)))
-    nw = B1.shape[1]
-    bal = assess.balance(control.ss(A, np.hstack([B1, B2 @ Su]),
-                                    np.vstack([C1, Sy @ C2]), np.zeros((C1.shape[0] + nmeas,
-                                                                        nw + ncon))))
-    Ab, Bb, Cb = (np.asarray(M, float) for M in (bal.A, bal.B, bal.C))
-    Wc = sla.solve_continuous_lyapunov(Ab, -Bb @ Bb.T)
-    Wo = sla.solve_continuous_lyapunov(Ab.T, -Cb.T @ Cb)
-    eps = 1e-12
-    Lc = np.linalg.cholesky(0.5 * (Wc + Wc.T) + eps * np.trace(Wc) * np.eye(n))
-    Lo = np.linalg.cholesky(0.5 * (Wo + Wo.T) + eps * np.trace(Wo) * np.eye(n))
-    U, sv, Vt = np.linalg.svd(Lo.T @ Lc)
-    T = Lc @ Vt.T / np.sqrt(sv)[None, :]
-    Ti = (U / np.sqrt(sv)[None, :]).T @ Lo.T
-    Ab, Bb, Cb = Ti @ Ab @ T, Ti @ Bb, Cb @ T
-    nz = C1.shape[0]
-    return dict(A=Ab, B1=Bb[:, :nw], B2=Bb[:, nw:], C1=Cb[:nz], C2=Cb[nz:], D11=D11,
-                D12=D12 @ Su, D21=Sy @ D21, D22=D22, Su=Su, Sy=Sy)
-
-
-def _lmi_problem(m, gamma=None, margin=False):
-    """cvxpy problem of the Gahinet-Apkarian conditions on the scaled plant
-    ``m``: outer factors N12 (null space of [B2', D12']) and N21 (null space
-    of [C2, D21]) and the coupling [[X, I], [I, Y]] >= 0. ``gamma=None``:
-    minimise gamma; else gamma fixed and, with ``margin``, the smallest
-    eigenvalue margin of the three LMIs maximised (X, Y <= 1e3 I)."""
+def _lmi_blocks(m, g, X, Y, Bh, Ch, Dh):
+    r"""The two halves of the Scherer-Gahinet-Chilali H-infinity LMI on the
+    normalised plant ``m`` (D22 = 0), with the variable :math:`\hat A`
+    eliminated (it enters only the off-diagonal block between them)."""
     import cvxpy as cp
     A, B1, B2, C1, C2, D11, D12, D21 = (m[k] for k in ("A", "B1", "B2", "C1", "C2", "D11",
                                                        "D12", "D21"))
-    n, nw, nz = A.shape[0], B1.shape[1], C1.shape[0]
-    N12 = sla.null_space(np.hstack([B2.T, D12.T]))
-    N21 = sla.null_space(np.hstack([C2, D21]))
-    X = cp.Variable((n, n), symmetric=True)
-    Y = cp.Variable((n, n), symmetric=True)
-    g = cp.Variable() if gamma is None else float(gamma)
-    Iz, Iw = np.eye(nz), np.eye(nw)
-    M1 = cp.bmat([[A @ X + X @ A.T, X @ C1.T, B1],
-                  [C1 @ X, -g * Iz, D11],
-                  [B1.T, D11.T, -g * Iw]])
-    M2 = cp.bmat([[A.T @ Y + Y @ A, Y @ B1, C1.T],
-                  [B1.T @ Y, -g * Iw, D11.T],
-                  [C1, D11, -g * Iz]])
-    T1 = sla.block_diag(N12, Iw)
-    T2 = sla.block_diag(N21, Iz)
-    L1, L2 = T1.T @ M1 @ T1, T2.T @ M2 @ T2
-    Cp = cp.bmat([[X, np.eye(n)], [np.eye(n), Y]])
-    if gamma is None:
-        cons = [0.5 * (L1 + L1.T) << 0, 0.5 * (L2 + L2.T) << 0, 0.5 * (Cp + Cp.T) >> 0]
-        return cp.Problem(cp.Minimize(g), cons), X, Y, g
-    d = cp.Variable()
-    cons = [0.5 * (L1 + L1.T) << -d * np.eye(L1.shape[0]),
-            0.5 * (L2 + L2.T) << -d * np.eye(L2.shape[0]),
-            0.5 * (Cp + Cp.T) >> d * np.eye(2 * n),
-            X << 1e3 * np.eye(n), Y << 1e3 * np.eye(n), d <= 1.0]
-    return cp.Problem(cp.Maximize(d), cons), X, Y, d
-
-
-def _lmi_controller(m, X, Y, gamma):
-    """Controller from the LMI solution (X, Y) at level gamma, by the closed-loop
-    Lyapunov matrix (Gahinet & Apkarian 1994, section 5): with E = Y - X^-1 > 0
-    (strict coupling), ``Xcl = [[Y, E], [E, E]]`` (else ``[[Y, E^(1/2)], [E^(1/2), I]]``) has ``(Xcl^-1)_11 = X``, and
-    the bounded-real LMI of the closed loop with this Xcl is linear in the
-    controller (Ak, Bk, Ck, Dk; order n); its eigenvalue margin is
-    maximised. Scaled coordinates, D22 = 0. (The observer-based central
-    formulas with X_inf = gamma X^-1, Y_inf = gamma Y^-1 are exact only for
-    Riccati *equation* solutions; with the inequality solutions of the LMI
-    they fail on the chapter-8 plants, so they are not used.)"""
-    A, B1, B2, C1, C2, D11, D12, D21 = (m[k] for k in ("A", "B1", "B2", "C1", "C2", "D11",
-                                                       "D12", "D21"))
+    nw, nz = B1.shape[1], C1.shape[0]
+    Dcl = D11 + D12 @ Dh @ D21
+    Gw, Gz = -g * np.eye(nw), -g * np.eye(nz)
+    AY = A @ Y + B2 @ Ch
+    BY = B1 + B2 @ Dh @ D21
+    CY = C1 @ Y + D12 @ Ch
+    L_Y = cp.bmat([[AY + AY.T, BY, CY.T], [BY.T, Gw, Dcl.T], [CY, Dcl, Gz]])
+    XA = X @ A + Bh @ C2
+    XB = X @ B1 + Bh @ D21
+    CX = C1 + D12 @ Dh @ C2
+    L_X = cp.bmat([[XA + XA.T, XB, CX.T], [XB.T, Gw, Dcl.T], [CX, Dcl, Gz]])
     n = A.shape[0]
-    X, Y = 0.5 * (X + X.T), 0.5 * (Y + Y.T)
-    E = Y - np.linalg.inv(X)
-    E = 0.5 * (E + E.T)
-    if np.linalg.eigvalsh(E).min() <= 0:
-        raise ArithmeticError("coupling [[X, I], [I, Y]] not strict: no controller")
-    w_, V_ = np.linalg.eigh(E)
-    Eh = (V_ * np.sqrt(w_)) @ V_.T
-    for Xcl in (np.block([[Y, E], [E, E]]), np.block([[Y, Eh], [Eh, np.eye(n)]])):
-        out = _omega_lmi(m, Xcl, gamma)
-        if out is not None:
-            return out
-    raise ArithmeticError("controller LMI infeasible at this gamma")
+    coupling = cp.bmat([[Y, np.eye(n)], [np.eye(n), X]])
+    # cvxpy wants the PSD constraints on expressions it can see are symmetric
+    return 0.5 * (L_Y + L_Y.T), 0.5 * (L_X + L_X.T), 0.5 * (coupling + coupling.T)
 
 
-def _omega_lmi(m, Xcl, gamma):
-    """Bounded-real LMI with the closed-loop Lyapunov matrix fixed, solved for
-    the controller (maximum eigenvalue margin); None when not strictly feasible."""
+def _lmi_variables(m):
     import cvxpy as cp
-    A, B1, B2, C1, C2, D11, D12, D21 = (m[k] for k in ("A", "B1", "B2", "C1", "C2", "D11",
-                                                       "D12", "D21"))
-    n, nw, nz = A.shape[0], B1.shape[1], C1.shape[0]
-    ny, nu = C2.shape[0], B2.shape[1]
-    Ak = cp.Variable((n, n))
-    Bk = cp.Variable((n, ny))
-    Ck = cp.Variable((nu, n))
-    Dk = cp.Variable((nu, ny))
-    Acl = cp.bmat([[A + B2 @ Dk @ C2, B2 @ Ck], [Bk @ C2, Ak]])
-    Bcl = cp.bmat([[B1 + B2 @ Dk @ D21], [Bk @ D21]])
-    Ccl = cp.bmat([[C1 + D12 @ Dk @ C2, D12 @ Ck]])
-    Dcl = D11 + D12 @ Dk @ D21
-    XA = Xcl @ Acl
-    M = cp.bmat([[XA + XA.T, Xcl @ Bcl, Ccl.T],
-                 [(Xcl @ Bcl).T, -gamma * np.eye(nw), Dcl.T],
-                 [Ccl, Dcl, -gamma * np.eye(nz)]])
+    n, ny, nu = m["A"].shape[0], m["C2"].shape[0], m["B2"].shape[1]
+    return (cp.Variable((n, n), symmetric=True), cp.Variable((n, n), symmetric=True),
+            cp.Variable((n, ny)), cp.Variable((nu, n)), cp.Variable((nu, ny)))
+
+
+def _solve(prob, opts):
+    import warnings
+    import cvxpy as cp
+    with warnings.catch_warnings():
+        # "solution may be inaccurate": accepted, because every controller is
+        # checked by its closed-loop norm and the minimised level is a bound
+        warnings.simplefilter("ignore", UserWarning)
+        try:
+            prob.solve(solver="CLARABEL", **opts)
+        except cp.error.SolverError as err:
+            raise ArithmeticError(f"H-infinity LMI not solved (Clarabel: {err})") from err
+    return prob.status
+
+
+def _lmi_min_level(m):
+    """Minimised gamma of the LMI on the normalised plant ``m``."""
+    import cvxpy as cp
+    X, Y, Bh, Ch, Dh = _lmi_variables(m)
+    g = cp.Variable()
+    L_Y, L_X, coupling = _lmi_blocks(m, g, X, Y, Bh, Ch, Dh)
+    prob = cp.Problem(cp.Minimize(g), [L_Y << 0, L_X << 0, coupling >> 0])
+    status = _solve(prob, _LMI_MIN_OPTS)
+    if status not in ("optimal", "optimal_inaccurate") or g.value is None:
+        raise ArithmeticError(f"H-infinity LMI not solved (Clarabel status {status!r})")
+    return float(g.value)
+
+
+def _lmi_at_level(m, gamma):
+    """A well-centred strictly feasible point of the LMI at level ``gamma``:
+    maximise t with both halves <= -t I, the coupling >= t I and trace(X),
+    trace(Y) <= ``_LMI_TRACE_BOUND`` n. Returns ``(t, point)``; ``t <= 0``:
+    the LMI has no strictly feasible point with X, Y in that bound. (Dividing the error outputs by gamma
+    to work at unit level looks tidier but costs the solver digits when
+    gamma is far from 1.)"""
+    import cvxpy as cp
+    n = m["A"].shape[0]
+    X, Y, Bh, Ch, Dh = _lmi_variables(m)
     t = cp.Variable()
-    prob = cp.Problem(cp.Maximize(t), [0.5 * (M + M.T) << -t * np.eye(M.shape[0]),
-                                       t <= 1.0])
-    try:
-        _solve(prob)
-    except (ArithmeticError, cp.error.SolverError):
-        return None
-    if not (t.value is not None and t.value > 0):
-        return None
-    return Ak.value, Bk.value, Ck.value, Dk.value
+    L_Y, L_X, coupling = _lmi_blocks(m, gamma, X, Y, Bh, Ch, Dh)
+    cons = [L_Y << -t * np.eye(L_Y.shape[0]), L_X << -t * np.eye(L_X.shape[0]),
+            coupling >> t * np.eye(2 * n),
+            cp.trace(X) <= _LMI_TRACE_BOUND * n, cp.trace(Y) <= _LMI_TRACE_BOUND * n]
+    prob = cp.Problem(cp.Maximize(t), cons)
+    status = _solve(prob, _LMI_FIX_OPTS)
+    if status in ("infeasible", "infeasible_inaccurate"):
+        return -np.inf, None
+    if status not in ("optimal", "optimal_inaccurate") or t.value is None:
+        raise ArithmeticError(f"H-infinity LMI not solved (Clarabel status {status!r})")
+    point = {k: np.asarray(v.value, float) for k, v in
+             (("X", X), ("Y", Y), ("Bh", Bh), ("Ch", Ch), ("Dh", Dh))}
+    return float(t.value), dict(point, gamma=float(gamma))
 
 
-def _solve(prob):
-    prob.solve(solver="CLARABEL", **_LMI_OPTS)
-    if prob.status not in ("optimal", "optimal_inaccurate"):
-        raise ArithmeticError(f"H-infinity LMI not solved (Clarabel status {prob.status!r})")
+def _lmi_controller(m, point):
+    r"""Controller (Ak, Bk, Ck, Dk) of the normalised plant ``m`` (u' = K y',
+    D22 = 0) from a strictly feasible LMI point, by the explicit inverse of
+    the change of variables (see :func:`hinf_lmi`, Notes)."""
+    g = point["gamma"]
+    A, B1, B2, C1, C2, D11, D12, D21 = (m[k] for k in ("A", "B1", "B2", "C1", "C2", "D11",
+                                                       "D12", "D21"))
+    n, nw, nz = A.shape[0], B1.shape[1], C1.shape[0]
+    X, Y = 0.5 * (point["X"] + point["X"].T), 0.5 * (point["Y"] + point["Y"].T)
+    Bh, Ch, Dh = point["Bh"], point["Ch"], point["Dh"]
+    # A-hat: zero the off-diagonal block of the Schur complement
+    Dcl = D11 + D12 @ Dh @ D21
+    Mrr = np.block([[-g * np.eye(nw), Dcl.T], [Dcl, -g * np.eye(nz)]])
+    M1r = np.hstack([B1 + B2 @ Dh @ D21, (C1 @ Y + D12 @ Ch).T])
+    M2r = np.hstack([X @ B1 + Bh @ D21, (C1 + D12 @ Dh @ C2).T])
+    Ah = (M1r @ np.linalg.solve(Mrr, M2r.T)).T - (A + B2 @ Dh @ C2).T
+    # M N' = I - XY, split by its SVD so that M and N have equal singular values
+    W, sv, Zt = np.linalg.svd(np.eye(n) - X @ Y)
+    M, N = W * np.sqrt(sv), Zt.T * np.sqrt(sv)
+    Dk = Dh
+    Ck = np.linalg.solve(N, (Ch - Dk @ C2 @ Y).T).T
+    Bk = np.linalg.solve(M, Bh - X @ B2 @ Dk)
+    rhs = Ah - M @ Bk @ C2 @ Y - X @ B2 @ Ck @ N.T - X @ (A + B2 @ Dk @ C2) @ Y
+    Ak = np.linalg.solve(N, np.linalg.solve(M, rhs).T).T
+    return Ak, Bk, Ck, Dk
 
 
 def hinf_lmi_gamma(P: control.StateSpace, nmeas: int, ncon: int) -> float:
-    """The optimal H-infinity level by the Gahinet-Apkarian LMIs (minimised
-    gamma, no controller); the first stage of :func:`hinf_lmi`."""
-    m = _lmi_coordinates(P, nmeas, ncon)
-    prob, X, Y, g = _lmi_problem(m)
-    _solve(prob)
-    return float(g.value)
+    r"""Optimal H-infinity level by LMI: gamma minimised subject to the LMI of
+    :func:`hinf_lmi` (no controller built).
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant as for :func:`hinf_lmi`.
+    nmeas, ncon : int
+        Number of measurements and of controls.
+
+    Returns
+    -------
+    float
+        The minimised level (Clarabel, gap tolerance 1e-6). It is an upper
+        estimate of the optimum of :func:`hinf_gamma_opt`: the optimum is an
+        infimum at which X or Y grows without bound, so the solver stops
+        slightly above it.
+
+    See Also
+    --------
+    hinf_gamma_opt, hinf_lmi
+    """
+    return _lmi_min_level(_normalized_plant(P, nmeas, ncon))
 
 
 def hinf_lmi(P: control.StateSpace, nmeas: int, ncon: int, gamma: float | None = None,
              margin: float = 1.01):
-    """H-infinity controller by the LMI characterisation of Gahinet & Apkarian
-    (1994), ``u = K y``; the route of the thesis (section 8.4.2).
+    r"""H-infinity controller by LMI, ``u = K y``; the route of the thesis
+    (section 8.4.2).
 
-    Conditions on the scaled plant (see ``_lmi_coordinates``, D22 = 0)::
+    One LMI, linear in all its unknowns at a fixed level, characterises every
+    controller of the plant's order that reaches the level (the change of
+    variables of Scherer, Gahinet & Chilali 1997); the controller is rebuilt
+    from its solution explicitly and then checked by its closed-loop norm.
 
-        [N12 0; 0 I]' [[AX + XA', XC1', B1], [C1X, -g I, D11], [B1', D11', -g I]] [N12 0; 0 I] <= 0
-        [N21 0; 0 I]' [[A'Y + YA, YB1, C1'], [B1'Y, -g I, D11'], [C1, D11, -g I]] [N21 0; 0 I] <= 0
-        [[X, I], [I, Y]] >= 0
+    Parameters
+    ----------
+    P : control.StateSpace
+        Continuous-time generalized plant; the last ``ncon`` inputs are the
+        controls, the last ``nmeas`` outputs the measurements. D12 of full
+        column rank, D21 of full row rank, (A, B2) stabilizable, (C2, A)
+        detectable; A may be unstable and D22 nonzero.
+    nmeas, ncon : int
+        Number of measurements and of controls.
+    gamma : float, optional
+        Level to design for. None: the level is minimised by the LMI
+        (:func:`hinf_lmi_gamma`) and the controller built at ``margin`` times
+        that minimum.
+    margin : float
+        Used only when ``gamma`` is None; > 1.
 
-    with N12, N21 bases of the null spaces of [B2', D12'] and [C2, D21];
-    solved by cvxpy/Clarabel (one thread). ``gamma=None`` minimises g and
-    the controller is built from that solution at the optimum (plus 1e-4
-    relative); with ``gamma`` given the LMIs are solved at that level with the
-    largest eigenvalue margin (a well-conditioned, generally non-central,
-    solution). The controller comes from (X, Y) by ``_lmi_controller``,
-    is transformed back to the original units and loop-shifted for D22. The
-    closed loop is checked (stable, norm below gamma by ``ab13dd``).
+    Returns
+    -------
+    K : control.StateSpace
+        Inputs ``y[i]``, outputs ``u[i]``; n states, proper (D_k != 0 in
+        general); not the central controller.
+    gamma : float
+        The level K is checked against: ``gamma`` as given, or ``margin``
+        times the minimised level.
 
-    Guards as :func:`hinf_synthesis`: continuous-time plant, D12 != 0 and
-    full column rank, D21 full row rank (ValueError); a stable plant A.
+    Raises
+    ------
+    ValueError
+        As :func:`hinf_gamma_opt` (discrete plant, D12 / D21 rank, an
+        unstabilizable or undetectable plant named by the PBH test); a
+        non-positive gamma; ``margin <= 1``.
+    ArithmeticError
+        No controller reaches ``gamma`` (the LMI has no strictly feasible
+        point: "no H-infinity controller at gamma"), or the rebuilt
+        controller does not stabilise the plant or its closed-loop norm
+        exceeds gamma by more than ``HINF_NORM_RTOL`` (the message gives the
+        numbers).
 
-    Returns ``(K, gamma)``: K a named StateSpace (inputs ``y[i]``, outputs
-    ``u[i]``; n states, proper), gamma the level it guarantees
-    (``margin`` times the minimised level when ``gamma`` is None). About
-    10-60 s on the chapter-8 plants (24-30 states; Clarabel, one thread).
+    See Also
+    --------
+    hinf_lmi_gamma, hinf_synthesis, hinf_gamma_opt
+
+    Notes
+    -----
+    On the normalised plant (``_normalized_plant``: D12'D12 = I, D21 D21' = I,
+    balanced states, D22 = 0 by a loop shift) the closed-loop bounded-real
+    LMI at level :math:`\gamma` with
+    Lyapunov matrix :math:`\mathcal X = [X, M; M^T, \ast]`,
+    :math:`\mathcal X^{-1} = [Y, N; N^T, \ast]` becomes, with
+
+    .. math::
+
+        \hat A = M A_k N^T + M B_k C_2 Y + X B_2 C_k N^T + X (A + B_2 D_k C_2) Y,
+        \quad \hat B = M B_k + X B_2 D_k,
+        \quad \hat C = C_k N^T + D_k C_2 Y,
+        \quad \hat D = D_k,
+
+    linear in :math:`(X, Y, \hat A, \hat B, \hat C, \hat D)`:
+
+    .. math::
+
+        \begin{bmatrix}
+        A Y + Y A^T + B_2 \hat C + \hat C^T B_2^T & \ast & \ast & \ast \\
+        \hat A + (A + B_2 \hat D C_2)^T & A^T X + X A + \hat B C_2 + C_2^T \hat B^T & \ast & \ast \\
+        (B_1 + B_2 \hat D D_{21})^T & (X B_1 + \hat B D_{21})^T & -\gamma I & \ast \\
+        C_1 Y + D_{12} \hat C & C_1 + D_{12} \hat D C_2 & D_{11} + D_{12} \hat D D_{21} & -\gamma I
+        \end{bmatrix} \prec 0,
+        \qquad
+        \begin{bmatrix} Y & I \\ I & X \end{bmatrix} \succ 0.
+
+    :math:`\hat A` enters only the off-diagonal block, so it is eliminated:
+    the LMI holds for some :math:`\hat A` if and only if the two matrices
+    with its first or its second block row and column removed are negative
+    definite, and the choice that zeroes the off-diagonal block of the
+    Schur complement with respect to the last two blocks makes it hold,
+    :math:`\hat A = (M_{1r} M_{rr}^{-1} M_{2r}^T)^T - (A + B_2 \hat D C_2)^T`
+    with :math:`M_{1r}`, :math:`M_{2r}` the first and second block rows in
+    the last two block columns and :math:`M_{rr}` the last two blocks. At
+    the level used, the solver maximises :math:`t` with both halves
+    :math:`\preceq -tI`, the coupling :math:`\succeq tI` and
+    :math:`\mathrm{tr}\,X, \mathrm{tr}\,Y \le 10^4 n`, which keeps
+    :math:`I - XY` away from singular. Then :math:`M N^T = I - XY` is split
+    by its SVD :math:`W \Sigma Z^T` as :math:`M = W \Sigma^{1/2}`,
+    :math:`N = Z \Sigma^{1/2}`, and
+
+    .. math::
+
+        D_k = \hat D,\quad C_k = (\hat C - D_k C_2 Y) N^{-T},\quad
+        B_k = M^{-1} (\hat B - X B_2 D_k),\\
+        A_k = M^{-1} (\hat A - M B_k C_2 Y - X B_2 C_k N^T - X (A + B_2 D_k C_2) Y) N^{-T}.
+
+    The controller is transformed back to the original units and
+    loop-shifted for D22, :math:`u = (I + D_k D_{22})^{-1}(C_k x_k + D_k y)`.
+    Whatever the solver's accuracy, the returned K is checked on the
+    original plant: :math:`F_l(P, K)` stable and
+    :math:`\|F_l(P, K)\|_\infty \le \gamma (1 + 10^{-6})` by ``ab13dd``.
+    Clarabel through cvxpy, one thread.
     """
     if gamma is not None and not (math.isfinite(gamma) and gamma > 0):
         raise ValueError(f"gamma must be positive and finite, got {gamma!r}")
-    m = _lmi_coordinates(P, nmeas, ncon)
-    if gamma is None:
-        prob, X, Y, g = _lmi_problem(m)
-        _solve(prob)
-        if not (math.isfinite(margin) and margin > 1):
-            raise ValueError(f"margin must be > 1, got {margin!r}")
-        level = use = float(g.value) * margin
-        prob, X, Y, d = _lmi_problem(m, use, margin=True)
-        _solve(prob)
-    else:
-        prob, X, Y, d = _lmi_problem(m, gamma, margin=True)
-        _solve(prob)
-        if not (d.value is not None and d.value > 0):
-            raise ArithmeticError(f"no H-infinity controller at gamma = {gamma:.6g} "
-                                  f"(LMI margin {d.value})")
-        level = use = float(gamma)
-    Ak, Bk, Ck, Dk = _lmi_controller(m, X.value, Y.value, use)
+    if gamma is None and not (math.isfinite(margin) and margin > 1):
+        raise ValueError(f"margin must be > 1, got {margin!r}")
+    m = _normalized_plant(P, nmeas, ncon)
+    level = float(gamma) if gamma is not None else margin * _lmi_min_level(m)
+    t, point = _lmi_at_level(m, level)
+    if not t > 0:
+        raise ArithmeticError(f"no H-infinity controller at gamma = {level:.8g} "
+                              f"(largest LMI margin {t:.3g} <= 0)")
+    Ak, Bk, Ck, Dk = _lmi_controller(m, point)
     Su, Sy, D22 = m["Su"], m["Sy"], m["D22"]
     Bk, Ck, Dk = Bk @ Sy, Su @ Ck, Su @ Dk @ Sy      # original units, u = K0 y0
     # loop shift for D22: y0 = y - D22 u  =>  u = (I + Dk D22)^-1 (Ck xk + Dk y)
@@ -718,11 +1103,7 @@ def hinf_lmi(P: control.StateSpace, nmeas: int, ncon: int, gamma: float | None =
     K = control.ss(Ak, Bk, Ck, Dk,
                    inputs=[f"y[{i}]" for i in range(nmeas)],
                    outputs=[f"u[{i}]" for i in range(ncon)], name="K_lmi")
-    cl = P.lft(K, ncon, nmeas)
-    Acl = np.asarray(cl.A, float)
-    if not np.all(np.isfinite(Acl)) or np.linalg.eigvals(Acl).real.max() >= 0:
-        raise ArithmeticError("the controller rebuilt from the LMI solution does not "
-                              "stabilise the plant")
+    _closed_loop_check(P, K, nmeas, ncon, level, "the LMI controller")
     return K, level
 
 
@@ -899,12 +1280,11 @@ def hinf_lmi_design(p: VehicleParams, weights: Weights, piezo_inputs: bool,
     ``gamma=None``: ``margin`` times the LMI's own minimised level; else the
     level ``gamma`` (e.g. ``margin * hinf_design(...).gamma_opt`` to compare
     with the central controller at the same level). The controller is proper
-    (D_k != 0) and generally not the central one. ``gamma_opt`` of the
-    returned :class:`Design` is the level the LMI solve guarantees divided by
-    ``margin`` when ``gamma`` is None, nan otherwise. ``lmi``: a callable
-    with the signature of :func:`hinf_lmi` used instead of it (e.g. a cached
-    one). 20-60 s per call on an idle core (C_1, 24 states); the 30-state C_2
-    plant takes several minutes on a loaded machine."""
+    (D_k != 0) and generally not the central one; its closed-loop norm is
+    checked against the level (:func:`hinf_lmi`). ``gamma_opt`` of the
+    returned :class:`Design` is the LMI's minimised level (the level divided
+    by ``margin``) when ``gamma`` is None, nan otherwise. ``lmi``: a callable
+    with the signature of :func:`hinf_lmi` used instead of it."""
     G = design_vehicle(p, piezo, config, n_modes)
     P = generalized_plant(G, weights, piezo_inputs)
     u = _inputs(piezo_inputs)
