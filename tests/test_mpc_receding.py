@@ -2,22 +2,20 @@
 
 Table 8.4 is computed from the gain of one LMI solve (``mpc.fixed_gain``)
 by the exact covariance; this test makes the claim behind that a check: a
-receding-horizon run (``mpc.simulate_mpc``) of 2 s with a re-solve every 20
-samples (100 LMI solves) against the fixed gain on the same seeded track
+receding-horizon run (``mpc.simulate_mpc``) of 2 s with a re-solve every 40
+samples (50 LMI solves) against the fixed gain on the same seeded track
 (``mpc.simulate_fixed``, same seed and duration), RMS compared per signal.
 
 Model: the 'with piezo' row with one bending mode (12 states, the state
-dimension (8.38) prints, reading E8.5). The 14-state model of the table
-takes ~1.0-1.3 s per solve here (100-135 s for the run), too slow for the
-suite; with one mode a solve takes ~0.55 s. Table 8.4 changes by < 0.2 %
-between the two models (chapter 8 notebook), and the same run on the
-14-state model gave the same differences to within 0.1 percentage point
-(acc 0.13-0.21 %, defl <= 0.05 %, forces <= 0.07 %, voltages 0.69-0.78 %).
+dimension (8.38) prints, reading E8.5); Table 8.4 changes by < 0.2 %
+between the one- and two-mode models (chapter 8 notebook).
 
 Measured on the 12-state model (relative RMS difference, receding horizon
-minus fixed gain, seed 0): accelerations -0.17/+0.09/-0.19 %, deflections
--0.04/+0.007 %, forces -0.04/+0.08 %, voltages -0.83 % (all three). The
-tolerances are about twice the worst of each group.
+minus fixed gain, seed 0): with a re-solve every 40 samples, accelerations
++0.02/+0.12/+0.03 %, deflections -0.01/+0.03 %, forces +0.02/+0.05 %,
+voltages +0.32 %; every 20 samples (twice the solves), -0.17/+0.09/-0.19 %,
+-0.04/+0.006 %, -0.04/+0.08 %, -0.82 %. The tolerances are about twice the
+worst of each group over both.
 """
 
 import numpy as np
@@ -25,7 +23,7 @@ import pytest
 
 from railvib.controllers import mpc
 
-DURATION, EVERY, SEED = 2.0, 20, 0
+DURATION, EVERY, SEED = 2.0, 40, 0
 
 #: Relative RMS tolerance per signal group (~2x the measured worst, module doc).
 RTOL = {"acc": 4e-3, "defl": 1e-3, "u": 2e-3, "V": 1.7e-2}

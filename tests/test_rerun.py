@@ -146,16 +146,23 @@ def _numbers(df):
     return values
 
 
+#: The smallest case that shows a knob's effect: the Monte Carlo and the time
+#: record are shortened for this test (the property does not need 200 draws or
+#: a 2000 s record; every other knob keeps its default).
+SMALL_CASE = {"ch10_beyond": {"n_draws": 20}, "ch3_assessment": {"record_length": 200.0}}
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("stem", CHAPTERS)
 def test_each_knob_moves_the_results(stem):
     module = importlib.import_module(CHAPTERS[stem])
-    defaults = rerun.knob_defaults(module.your_run)
-    base_df = module.your_run()
+    defaults = {**rerun.knob_defaults(module.your_run), **SMALL_CASE.get(stem, {})}
+    small = SMALL_CASE.get(stem, {})
+    base_df = module.your_run(**small)
     base = _numbers(base_df)
     invariant = set(getattr(module, "RESULT_INVARIANT", ()))
     for name, default in defaults.items():
-        moved_df = module.your_run(**{name: _trial(module, name, default)})
+        moved_df = module.your_run(**{**small, name: _trial(module, name, default)})
         assert list(moved_df.index) == list(base_df.index), f"{stem}: {name} changed the rows"
         moved = _numbers(moved_df)
         change = np.max(np.abs(moved - base) / np.maximum(np.abs(base), 1e-12))

@@ -4,6 +4,7 @@ Runs inside the project's environment (``.venv/bin/python tools/notebooks.py``):
 
     python tools/notebooks.py execute [--jobs 2] [--out _build/executed] [NOTEBOOK ...]
     python tools/notebooks.py one SRC DST [--parameters JSON] [--timeout S]
+    python tools/notebooks.py store [NOTEBOOK ...]   # executed outputs -> chapters/ (for git)
 
 ``execute`` runs every chapter (or the ones named) from scratch, ``--jobs``
 at a time, each in its own kernel and its own process, and writes the
@@ -320,6 +321,23 @@ def render_html(nb_path: Path, html_path: Path) -> Path:
     return html_path
 
 
+def store(paths=None, out: Path = EXECUTED, stream=sys.stdout) -> list[Path]:
+    """Copy the executed copies of ``paths`` (default: all) over the chapters'
+    notebooks, so that the outputs kept in git are those of a successful
+    execution of the current inputs. A notebook without such an execution is
+    refused (ValueError naming it): execute it first."""
+    import shutil
+    paths = [Path(p) for p in (paths or notebooks())]
+    missing = [p.name for p in paths if reusable(p, out) is None]
+    if missing:
+        raise ValueError(f"no successful execution of the current inputs for {', '.join(missing)}: "
+                         f"run 'tools/notebooks.py execute' first")
+    for p in paths:
+        shutil.copy2(out / p.name, p)
+        print(f"stored {p.name}", file=stream)
+    return paths
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="tools/notebooks.py", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -332,10 +350,20 @@ def main(argv=None) -> int:
     one.add_argument("dst", type=Path)
     one.add_argument("--parameters", default="{}")
     one.add_argument("--timeout", type=float, default=None)
+    st = sub.add_parser("store", help="copy successful executions over the chapters' notebooks")
+    st.add_argument("notebooks", nargs="*", type=Path)
+    st.add_argument("--out", type=Path, default=EXECUTED)
     html = sub.add_parser("html", help="render an executed notebook to HTML (glue filled in)")
     html.add_argument("src", type=Path)
     html.add_argument("dst", type=Path)
     args = parser.parse_args(argv)
+    if args.command == "store":
+        try:
+            store(args.notebooks or None, args.out)
+        except ValueError as exc:
+            print(f"tools/notebooks.py store: {exc}", file=sys.stderr)
+            return 1
+        return 0
     if args.command == "html":
         render_html(args.src, args.dst)
         return 0
