@@ -1,10 +1,11 @@
 """Claims printed on the chapter-8 page (chapters/ch8_centralized.ipynb).
 
 Table 8.3: the LMI H-infinity controller at the level of the central one
-(C_1 at 1.01 gamma_opt, C_2 at 1.02) reproduces the printed table worse
-than the central controller, and its accelerations are far higher; the
-central controller's RMS moves by tens of per cent with the level. Your run:
-the parameters cell matches ``ch8.your_run``'s defaults.
+(1.01 gamma_opt for both rows) reproduces the printed table worse than the
+central controller (median deviation); it trades higher left and right
+accelerations (10-30 % above the central controller's) for slightly smaller
+deflections; the central controller's RMS moves by tens of per cent with the
+level. Your run: the parameters cell matches ``ch8.your_run``'s defaults.
 """
 
 import json
@@ -16,7 +17,7 @@ import pytest
 from railvib.thesis import ch8, rerun
 
 NOTEBOOK = Path(__file__).resolve().parents[1] / "chapters" / "ch8_centralized.ipynb"
-LEVEL = {False: 1.01, True: 1.02}
+LEVEL = {False: 1.01, True: 1.01}
 
 
 def _median_dev(printed, values, with_piezo):
@@ -35,8 +36,10 @@ def test_central_controller_closer_to_table_8_3_than_lmi(p, cal, printed, with_p
     assert d.method == "hinf_lmi" and np.any(np.asarray(d.controller.D))     # proper, not central
     assert _median_dev(printed, central, with_piezo) < \
         _median_dev(printed, lmi, with_piezo)
-    for out in ("acc_L", "acc_R"):                     # "left and right up by 60-75 %"
-        assert 1.5 < lmi[out] / central[out] < 1.8
+    for out in ("acc_L", "acc_R"):                     # "10-30 % above the central"
+        assert 1.1 < lmi[out] / central[out] < 1.3
+    for out in ("defl_L", "defl_R"):                   # "slightly smaller deflections"
+        assert 0.97 < lmi[out] / central[out] < 1.0
 
 
 def test_central_rms_moves_with_the_level(p, cal):

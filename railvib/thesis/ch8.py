@@ -12,12 +12,13 @@ kN, V).
 * Table 8.3: H-infinity, the weights of the caption of Fig. 8.17 (the only
   complete set: k_z1 = 33.33, k_z2 = 50, k_u1 = 0.0016, k_u2 = 0.005; E8.4)
   and the central controller 1 % above the optimal gamma
-  (:func:`railvib.centralized.hinf_synthesis`). The thesis's own route, an
-  LMI controller (:func:`hinf_rms` with ``route="lmi"``), reproduces the
-  table worse at the same level (C_1 at 1.01 gamma_opt: 0 of 7 entries in
-  band against 1; C_2 at 1.02: 4 of 10 against 7; at 1.01 the LMI
-  controller of C_2 cannot be rebuilt), and the RMS of a sub-optimal
-  controller moves by tens of per cent with the level and the route
+  (:func:`railvib.controllers.centralized.hinf_synthesis`; gamma_opt from
+  the Riccati existence conditions,
+  :func:`railvib.controllers.centralized.hinf_gamma_opt`). The thesis's own
+  route, an LMI controller (:func:`hinf_rms` with ``route="lmi"``),
+  reproduces the table worse at the same level (median deviation from the
+  printed rows), and the RMS of a sub-optimal controller moves by tens of
+  per cent with the level and by a part of that with the route
   (tests/test_ch8_notebook.py), so the table pins down neither.
 * :func:`your_run`: the chapter's main numbers at the reader's knobs
   (:mod:`railvib.thesis.rerun` contract), Riccati routes only.
@@ -52,9 +53,7 @@ defl_L, defl_R, u_L, u_R, V_1, V_2, V_3``.
 
 from __future__ import annotations
 
-import hashlib
 from functools import lru_cache
-from pathlib import Path
 
 import numpy as np
 
@@ -259,41 +258,7 @@ def _hinf(p: VehicleParams, cal, with_piezo: bool, margin: float, route: str, we
     if route != "lmi":
         raise ValueError(f"route must be 'central' or 'lmi', got {route!r}")
     return centralized.hinf_lmi_design(p, w, with_piezo, pz, cfg,
-                                       gamma=margin * central.gamma_opt, lmi=_cached_hinf_lmi)
-
-
-def _lmi_solve(A, B, C, D, nmeas, ncon, gamma, source_sha):
-    """:func:`centralized.hinf_lmi` on raw matrices -> (Ak, Bk, Ck, Dk, level).
-    ``source_sha`` (of centralized.py) is part of the cache key only."""
-    import warnings
-    import control
-    with warnings.catch_warnings():           # cvxpy's "solution may be inaccurate"
-        warnings.simplefilter("ignore", UserWarning)
-        K, level = centralized.hinf_lmi(control.ss(A, B, C, D), nmeas, ncon, gamma=gamma)
-    return tuple(np.asarray(M, float) for M in (K.A, K.B, K.C, K.D)) + (float(level),)
-
-
-@lru_cache(maxsize=1)
-def _lmi_memory():
-    """joblib.Memory under ``<repo>/_build/cache/ch8`` (nothing cached when
-    the package does not sit in the repository): a book rebuild does not
-    repeat the minutes-long LMI solves. The key holds the plant matrices,
-    gamma and the SHA-256 of centralized.py, so any change to the synthesis
-    code invalidates it."""
-    import joblib
-    root = Path(__file__).resolve().parents[2]
-    loc = root / "_build" / "cache" / "ch8" if (root / "pyproject.toml").is_file() else None
-    return joblib.Memory(loc, verbose=0).cache(_lmi_solve)
-
-
-def _cached_hinf_lmi(P, nmeas, ncon, gamma=None, margin=1.01):
-    import control
-    if gamma is None:
-        raise ValueError("the cached LMI route needs an explicit gamma")
-    sha = hashlib.sha256(Path(centralized.__file__).read_bytes()).hexdigest()
-    Ak, Bk, Ck, Dk, level = _lmi_memory()(*(np.asarray(M, float) for M in (P.A, P.B, P.C, P.D)),
-                                          int(nmeas), int(ncon), float(gamma), sha)
-    return control.ss(Ak, Bk, Ck, Dk), level
+                                       gamma=margin * central.gamma_opt)
 
 
 def hinf_route_design(p: VehicleParams, cal, with_piezo: bool, margin: float = 1.01,
@@ -310,17 +275,13 @@ def hinf_rms(p: VehicleParams, cal, with_piezo: bool, margin: float = 1.01,
     level gamma_opt of the Riccati bisection.
 
     ``route="central"``: the central controller (slycot ``sb10fd``, what the
-    scorecard uses); ``"lmi"``: the Gahinet-Apkarian LMI controller at the
-    same level (:func:`railvib.controllers.centralized.hinf_lmi_design`,
-    20-60 s, cached per session). ``weights`` names a set of
-    :data:`HINF_WEIGHT_SETS`. Raises ``ArithmeticError`` when the LMI
-    controller cannot be rebuilt at that level (C_2 at 1.01: the
-    controller-reconstruction LMI of ``centralized.hinf_lmi`` is not strictly
-    feasible; at 1.02 it is).
-
-    Measured (2026-12-14, 2 shared cores): the LMI solve of C_1 takes 20 s on
-    an idle core and ~160 s under load, C_2's ~8 min under load; both are
-    kept under ``_build/cache/ch8`` (joblib), so a rebuild reads them in ~1 s.
+    scorecard uses); ``"lmi"``: the LMI controller at the same level
+    (:func:`railvib.controllers.centralized.hinf_lmi_design`, one LMI solve,
+    cached for the session only). Both are checked by their closed-loop
+    H-infinity norm against the level; ``ArithmeticError`` if that fails.
+    ``weights`` names a set of :data:`HINF_WEIGHT_SETS`. The optimal level
+    gamma_opt is :func:`railvib.controllers.centralized.hinf_gamma_opt`
+    (Riccati existence conditions).
     """
     return centralized.design_rms(p, hinf_route_design(p, cal, with_piezo, margin, route,
                                                        weights))
