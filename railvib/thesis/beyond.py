@@ -504,42 +504,64 @@ def _indices_exact(cl, p: VehicleParams) -> dict:
     return _indices(assess.rms(cl, p, list(_WEIGHTED)))
 
 
+def saturation_margins(p: VehicleParams, cal, names=SATURATION_NAMES,
+                       share: float = 0.01) -> list[dict]:
+    """How far each controller's commands are from their limits, from the
+    linear loop's exact covariance alone (no time run).
+
+    Per command: its RMS, the share of time a Gaussian signal of that RMS is
+    beyond the limit, and the track roughness at which that share reaches
+    ``share`` (:func:`railvib.saturation.saturation_roughness`). Rows
+    ``{"controller", "command", "sigma" (SI, at p's roughness), "limit",
+    "exceedance" (at p's roughness), "roughness" (m), "factor" (roughness /
+    p.track_roughness)}``, one per command, the first-saturating command first
+    for each controller. :func:`saturation_onset` adds the time-run check.
+    """
+    return [row for name in names for row in _margins(p, cal, name, share)[2]]
+
+
+def _margins(p: VehicleParams, cal, name: str, share: float):
+    """``(loop, limits, rows)`` of one controller for :func:`saturation_margins`."""
+    from .. import saturation
+    cl = saturation_loop(p, cal, name)
+    lim = actuator_limits(cal, cl)
+    sig = saturation.command_rms(cl, p, list(lim))
+    exc = saturation.exceedance(cl, p, lim)
+    rough = saturation.saturation_roughness(cl, p, lim, share)
+    rows = [{"controller": name, "command": u, "sigma": sig[u], "limit": lim[u],
+             "exceedance": exc[u], "roughness": rough[u], "factor": rough[u] / p.track_roughness}
+            for u in sorted(lim, key=lambda u: rough[u])]
+    return cl, lim, rows
+
+
 def saturation_onset(p: VehicleParams, cal, names=SATURATION_NAMES, share: float = 0.01,
                      duration: float = 120.0, seed: int = 0) -> list[dict]:
     """Track roughness at which each controller first saturates more than
     ``share`` of the time.
 
     Main method: Gaussian exceedance of the linear loop from the exact
-    covariance (:func:`railvib.saturation.saturation_roughness`), per
-    command; the controller's onset is the smallest over its commands.
-    Check: one clipped time run (``duration`` s, ``seed``) at that roughness.
+    covariance (:func:`saturation_margins`), per command; the controller's
+    onset is the smallest over its commands. Check: one clipped time run
+    (``duration`` s, ``seed``) at that roughness.
 
-    Rows ``{"controller", "command", "sigma" (SI, at p's roughness),
-    "limit", "exceedance" (at p's roughness), "roughness" (m),
-    "factor" (roughness / p.track_roughness), "exceeded_linear_time" and
-    "clipped_time" (share of samples beyond the limit in the linear run and
-    clipped in the clipped run, both at the controller's onset roughness on
-    the same track)}``, one per command,
+    Rows of :func:`saturation_margins` with two more fields,
+    ``"exceeded_linear_time"`` and ``"clipped_time"`` (share of samples
+    beyond the limit in the linear run and clipped in the clipped run, both
+    at the controller's onset roughness on the same track), one per command,
     the first-saturating command first for each controller.
     """
     from .. import saturation
     rows = []
     for name in names:
-        cl = saturation_loop(p, cal, name)
-        lim = actuator_limits(cal, cl)
-        sig = saturation.command_rms(cl, p, list(lim))
-        exc = saturation.exceedance(cl, p, lim)
-        rough = saturation.saturation_roughness(cl, p, lim, share)
-        order = sorted(lim, key=lambda u: rough[u])
-        first = order[0]
-        q = replace(p, track_roughness=rough[first])
+        cl, lim, mine = _margins(p, cal, name, share)
+        order = [r["command"] for r in mine]
+        q = replace(p, track_roughness=mine[0]["roughness"])
         run = saturation.simulate(cl, q, lim, duration, seed=seed, outputs=["acc_C"])
         cmd = saturation.simulate(cl, q, None, duration, seed=seed,
                                   outputs=[f"cmd_{u}" for u in order])["y"]
-        for u in order:
-            rows.append({"controller": name, "command": u, "sigma": sig[u], "limit": lim[u],
-                         "exceedance": exc[u], "roughness": rough[u],
-                         "factor": rough[u] / p.track_roughness,
+        for r in mine:
+            u = r["command"]
+            rows.append({**r,
                          "exceeded_linear_time": float(np.mean(np.abs(cmd[f"cmd_{u}"]) > lim[u])),
                          "clipped_time": run["clipped"][u]})
     return rows
@@ -583,4 +605,4 @@ def clipping_comfort(p: VehicleParams, cal, names=SATURATION_NAMES, factors=(1, 
 
 
 __all__ += ["FORCE_LIMIT", "SATURATION_NAMES", "saturation_loop", "actuator_limits",
-            "saturation_onset", "clipping_comfort"]
+            "saturation_margins", "saturation_onset", "clipping_comfort"]
