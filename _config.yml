@@ -50,6 +50,9 @@ sphinx:
     # Markdown that a cell displays (the errata summary table, the 'your run'
     # banners) is parsed as MyST, which has tables; CommonMark has none.
     nb_render_markdown_format: myst
+    # Consecutive prints of a cell show as one block (a cell that prints a
+    # caption, computes, then prints more would otherwise show two boxes).
+    nb_merge_streams: true
     suppress_warnings: ["mystnb.unknown_mime_type"]
     nb_execution_show_tb: true
     # Markdown links like [the scorecard](scorecard) name pages, never Python
