@@ -44,9 +44,7 @@ WINDOW_WIDTH, WINDOW_HEIGHT = 1400, 1000
 #: Tallest page a reader should have to scroll through (px at WINDOW_WIDTH).
 MAX_HEIGHT_PX = 25_000
 #: Pages measured and reported, but not failed, for their height: {page: why}.
-HEIGHT_ALLOWED = {
-    "chapters/scorecard.html": "issue 18 reshapes this page",  # TEMPORARY: issue 18 reshapes this page
-}
+HEIGHT_ALLOWED: dict = {}
 #: Injected before </body> of the measured copy (see the module docstring).
 MEASURE_SCRIPT = """<script>(function () {
   function measure() {

@@ -95,3 +95,21 @@ def test_slider_cells_are_not_executed_headless():
         for cell in json.loads(nb_path.read_text())["cells"]:
             if cell["cell_type"] == "code" and "interact(" in "".join(cell["source"]):
                 assert nbtools.SKIP_TAG in cell.get("metadata", {}).get("tags", []), nb_path.name
+
+
+def test_parameters_are_injected_after_the_parameters_cell(tmp_path):
+    import nbformat
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell("speed_kmh = 198.0\nseed = 0"),
+                nbformat.v4.new_code_cell("print(speed_kmh, seed)")]
+    nb.cells[0].metadata["tags"] = ["parameters"]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    src = tmp_path / "p.ipynb"
+    nbformat.write(nb, src)
+    record = nbtools.execute_one(src, tmp_path / "out.ipynb", {"speed_kmh": 250.0, "seed": 3})
+    assert record["status"] == "ok"
+    cells = nbformat.read(tmp_path / "out.ipynb", as_version=4).cells
+    assert cells[1].metadata["tags"] == ["injected-parameters"]
+    assert "".join(cells[2].outputs[0]["text"]) == "250.0 3\n"
+    # the injected cell is not compared with the stored notebook
+    assert nbtools.checked_differences(src, tmp_path / "out.ipynb") == []

@@ -107,8 +107,7 @@ def execute_one(src: Path, dst: Path, parameters: dict | None = None,
     src, dst = Path(src), Path(dst)
     nb = nbformat.read(src, as_version=4)
     if parameters:
-        from papermill.parameterize import parameterize_notebook
-        nb = parameterize_notebook(nb, parameters)
+        inject_parameters(nb, parameters)
     for cell in nb.cells:
         if cell.cell_type == "code":
             cell.outputs, cell.execution_count = [], None
@@ -136,6 +135,21 @@ def execute_one(src: Path, dst: Path, parameters: dict | None = None,
     nbformat.write(nb, tmp)
     os.replace(tmp, dst)
     return record
+
+
+def inject_parameters(nb, parameters: dict) -> None:
+    """Insert, after the cell tagged ``parameters``, a cell tagged
+    ``injected-parameters`` that assigns ``parameters`` (papermill's
+    convention; values written with ``repr``, exact for floats)."""
+    import nbformat
+    index = next((i for i, c in enumerate(nb.cells)
+                  if "parameters" in c.get("metadata", {}).get("tags", [])), None)
+    if index is None:
+        raise ValueError("the notebook has no cell tagged 'parameters'")
+    cell = nbformat.v4.new_code_cell("# Parameters given to this run\n" + "\n".join(
+        f"{name} = {value!r}" for name, value in parameters.items()))
+    cell.metadata["tags"] = ["injected-parameters"]
+    nb.cells.insert(index + 1, cell)
 
 
 def error_outputs(nb_path: Path) -> list[str]:
@@ -236,11 +250,17 @@ _COMPARED = ("text/plain", "text/html")
 
 
 def _comparable(outputs) -> list:
+    """Outputs as comparable tuples; consecutive stream outputs of one name are
+    merged (how a cell's prints are split into messages depends on timing)."""
     out = []
     for o in outputs:
         kind = o.get("output_type")
         if kind == "stream":
-            out.append(("stream", o.get("name"), "".join(o.get("text", ""))))
+            text = "".join(o.get("text", ""))
+            if out and out[-1][0] == "stream" and out[-1][1] == o.get("name"):
+                out[-1] = ("stream", o.get("name"), out[-1][2] + text)
+            else:
+                out.append(("stream", o.get("name"), text))
         elif kind in ("execute_result", "display_data"):
             data = o.get("data", {})
             for mime in _COMPARED:

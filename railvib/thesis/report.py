@@ -16,8 +16,8 @@ __all__ = ["scorecard_frame", "side_by_side", "status_counts", "print_comparison
            "tier", "tier_counts", "chosen_readings_frame", "propagated_frame", "folded_tables"]
 
 
-#: What a row is at a glance: the three tiers of a prediction, then the
-#: classes shown apart (railvib.thesis.scorecard.CLASSES).
+#: The three tiers of a prediction, then the classes shown apart
+#: (railvib.thesis.scorecard.CLASSES), in the order the page shows them.
 TIERS = ("ok (forced)", "ok (chosen)", "miss", "reprint", "echo", "derived", "erratum", "fitted")
 
 

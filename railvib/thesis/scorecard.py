@@ -19,7 +19,8 @@ of entries:
   (``identical_to``: the two model values differ by less than
   :data:`IDENTICAL_SHARE` of the strict allowance, e.g. a deflection that the
   structural-damping loop K_1 leaves unchanged);
-* ``echo``: restates model inputs (``echo_of``; :attr:`Published.echo`);
+* ``echo``: restates model inputs (``echo_of``;
+  :attr:`railvib.thesis.printed.Published.echo`);
 * ``derived``: chapter 9's percentages, computed by the thesis from other
   tables;
 * ``prediction``: everything else, the entries the headline counts.
