@@ -253,3 +253,23 @@ def test_central_controller_near_the_optimum(hinf, on):
     assert _stable(cl)
     norm = norms.hinf_norm(cl, "peak")
     assert fine * (1 - 1e-9) <= norm <= gamma * (1 + 1e-6)
+
+
+@pytest.mark.parametrize("on", [False, True], ids=["C_1", "C_2"])
+def test_central_controller_formula_agrees_with_slycot(hinf, on):
+    """The central controller from the Riccati solutions (the design's) and
+    slycot's sb10fd at the same level are one controller computed two ways:
+    frequency responses within 2 % (sb10fd's own error on these plants is of
+    order 1e-3, which is why the design does not use it)."""
+    d = hinf[on]
+    n = len(d.controller.output_labels)
+    A, B1, B2, C1, C2, D11, D12, D21, D22 = c._partition(d.plant, 3, n)
+    Su, Sy = c._scalings(D12, D21)
+    Ps = control.ss(A, np.hstack([B1, B2 @ Su]), np.vstack([C1, Sy @ C2]),
+                    np.block([[D11, D12 @ Su], [Sy @ D21, Sy @ D22 @ Su]]))
+    K = c._sb10fd(Ps, 3, n, d.gamma)
+    slycot_K = control.ss(K.A, K.B @ Sy, Su @ K.C, Su @ K.D @ Sy)
+    ours = control.ss(d.controller.A, d.controller.B, d.controller.C, d.controller.D)
+    for f in (0.3, 1.0, 3.0, 10.0, 30.0, 100.0):
+        a, b = ours(2j * np.pi * f), slycot_K(2j * np.pi * f)
+        assert np.abs(a - b).max() <= 0.02 * np.abs(b).max(), f

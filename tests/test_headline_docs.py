@@ -12,7 +12,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def _quoted(path: Path) -> str:
     lines = path.read_text().splitlines()
-    start = next(i for i, l in enumerate(lines) if l.startswith("> ") and "distinct predictions" in l)
+    start = next(i for i, l in enumerate(lines) if l.startswith("> ") and "predictions within" in l)
     block = []
     for line in lines[start:]:
         if not line.startswith(">"):

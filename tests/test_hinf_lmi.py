@@ -21,7 +21,7 @@ from railvib.thesis import ch8
 #: The LMI optimum is an infimum approached with X or Y unbounded, so Clarabel
 #: stops above the Riccati optimum: by up to 0.2 % on the random plants below
 #: (nearly unstabilisable ones), a few 1e-4 on the chapter-8 plants. Below it
-#: only by the bracket of hinf_gamma_opt (rtol 1e-6) and the solver's
+#: only by the bracket of hinf_gamma_opt (rtol 1e-9) and the solver's
 #: feasibility tolerance.
 LMI_ABOVE = {"random": 3e-3, "ch8": 1e-3}
 LMI_BELOW = 2e-6

@@ -636,7 +636,7 @@ def _riccati_conditions(m, gamma):
     return sol is not None and _spectral_radius_product(*sol) < gamma ** 2
 
 
-def hinf_gamma_opt(P: control.StateSpace, nmeas: int, ncon: int, rtol: float = 1e-6) -> float:
+def hinf_gamma_opt(P: control.StateSpace, nmeas: int, ncon: int, rtol: float = 1e-9) -> float:
     r"""Optimal H-infinity level of a generalized plant by the Riccati existence
     conditions.
 
@@ -740,8 +740,53 @@ def hinf_gamma_opt(P: control.StateSpace, nmeas: int, ncon: int, rtol: float = 1
     return float(hi)
 
 
+def _central_controller(m, gamma):
+    r"""The central controller of the normalized plant ``m`` at ``gamma`` from
+    its Riccati solutions (D11 = 0, D22 set aside), or None when D11 != 0.
+
+    With :math:`X_\infty, Y_\infty` of :func:`_riccati_solutions` (general
+    :math:`D_{12}'C_1`, :math:`B_1 D_{21}'`; Zhou, Doyle & Glover 1996, ch. 17):
+
+    .. math::
+
+        F = -(D_{12}'C_1 + B_2'X_\infty), \quad
+        L = -(B_1 D_{21}' + Y_\infty C_2'), \quad
+        Z = (I - \gamma^{-2} Y_\infty X_\infty)^{-1},
+
+        A_K = A + \gamma^{-2} B_1 B_1' X_\infty + B_2 F
+              + Z L (C_2 + \gamma^{-2} D_{21} B_1' X_\infty), \quad
+        B_K = -Z L, \quad C_K = F, \quad D_K = 0.
+
+    Computed from the accurate scipy solutions rather than by slycot
+    ``sb10fd``, whose controller here carries relative errors near 1e-4 that
+    the closed-loop RMS of chapter 8 shows (``tests/test_roundoff.py``)."""
+    if np.any(m["D11"]):
+        return None
+    sol = _riccati_solutions(m, gamma)
+    if sol is None:
+        return None
+    X, Y = sol
+    A, B1, B2, C1, C2, D12, D21 = (m[k] for k in ("A", "B1", "B2", "C1", "C2", "D12", "D21"))
+    g2 = gamma ** 2
+    F = -(D12.T @ C1 + B2.T @ X)
+    L = -(B1 @ D21.T + Y @ C2.T)
+    Z = np.linalg.inv(np.eye(A.shape[0]) - Y @ X / g2)
+    Ak = A + B1 @ B1.T @ X / g2 + B2 @ F + Z @ L @ (C2 + D21 @ B1.T @ X / g2)
+    return Ak, -Z @ L, F, np.zeros((B2.shape[1], C2.shape[0]))
+
+
+def _to_original(m, Ak, Bk, Ck, Dk, nmeas, ncon):
+    """A controller of the normalized plant ``m`` in the original units,
+    loop-shifted for D22 (``u = K y`` on the plant as given)."""
+    Su, Sy, D22 = m["Su"], m["Sy"], m["D22"]
+    Bk, Ck, Dk = Bk @ Sy, Su @ Ck, Su @ Dk @ Sy      # original units, u = K0 y0
+    # loop shift for D22: y0 = y - D22 u  =>  u = (I + Dk D22)^-1 (Ck xk + Dk y)
+    Dl = np.linalg.inv(np.eye(ncon) + Dk @ D22)
+    return (Ak - Bk @ D22 @ Dl @ Ck, Bk @ (np.eye(nmeas) - D22 @ Dl @ Dk), Dl @ Ck, Dl @ Dk)
+
+
 def hinf_synthesis(P: control.StateSpace, nmeas: int, ncon: int, margin: float = 1.01,
-                   rtol: float = 1e-6):
+                   rtol: float = 1e-9):
     r"""Suboptimal central H-infinity controller, ``u = K y``.
 
     The optimal level comes from the Riccati existence conditions
@@ -761,7 +806,10 @@ def hinf_synthesis(P: control.StateSpace, nmeas: int, ncon: int, margin: float =
     margin : float
         Level over the optimum, > 1.
     rtol : float
-        Bracket tolerance of :func:`hinf_gamma_opt`.
+        Bracket tolerance of :func:`hinf_gamma_opt`. Tight by default: the
+        central controller's closed-loop RMS can move tens of times a
+        relative change of its level, so a loose bracket would let the
+        bisection's last step (which round-off can flip) show in the results.
 
     Returns
     -------
@@ -802,6 +850,14 @@ def hinf_synthesis(P: control.StateSpace, nmeas: int, ncon: int, margin: float =
     if not (math.isfinite(margin) and margin > 1):
         raise ValueError(f"margin must be > 1, got {margin!r}")
     gamma_opt = hinf_gamma_opt(P, nmeas, ncon, rtol)
+    gamma = margin * gamma_opt
+    m = _normalized_plant(P, nmeas, ncon)
+    central = _central_controller(m, gamma)
+    if central is not None:
+        K = control.ss(*_to_original(m, *central, nmeas, ncon))
+        _closed_loop_check(P, K, nmeas, ncon, gamma, "the central controller")
+        return K, float(gamma), float(gamma_opt)
+    # D11 != 0: slycot's central controller
     A, B1, B2, C1, C2, D11, D12, D21, D22 = _partition(P, nmeas, ncon)
     Su, Sy = _scalings(D12, D21)
     Bs = np.hstack([B1, B2 @ Su])
@@ -810,7 +866,6 @@ def hinf_synthesis(P: control.StateSpace, nmeas: int, ncon: int, margin: float =
     # Balance the state coordinates (the plant mixes N, V and m/s^2 scales).
     _, (d, _) = sla.matrix_balance(A, permute=False, separate=True)
     Ps = control.ss(A * d[None, :] / d[:, None], Bs / d[:, None], Cs * d[None, :], Ds)
-    gamma = margin * gamma_opt
     K = _sb10fd(Ps, nmeas, ncon, gamma)
     if K is None:
         raise ArithmeticError(f"sb10fd finds no central controller at gamma = {gamma:.8g} "
@@ -1093,13 +1148,7 @@ def hinf_lmi(P: control.StateSpace, nmeas: int, ncon: int, gamma: float | None =
     if not t > 0:
         raise ArithmeticError(f"no H-infinity controller at gamma = {level:.8g} "
                               f"(largest LMI margin {t:.3g} <= 0)")
-    Ak, Bk, Ck, Dk = _lmi_controller(m, point)
-    Su, Sy, D22 = m["Su"], m["Sy"], m["D22"]
-    Bk, Ck, Dk = Bk @ Sy, Su @ Ck, Su @ Dk @ Sy      # original units, u = K0 y0
-    # loop shift for D22: y0 = y - D22 u  =>  u = (I + Dk D22)^-1 (Ck xk + Dk y)
-    Dl = np.linalg.inv(np.eye(ncon) + Dk @ D22)
-    Ak, Bk, Ck, Dk = (Ak - Bk @ D22 @ Dl @ Ck, Bk @ (np.eye(nmeas) - D22 @ Dl @ Dk),
-                      Dl @ Ck, Dl @ Dk)
+    Ak, Bk, Ck, Dk = _to_original(m, *_lmi_controller(m, point), nmeas, ncon)
     K = control.ss(Ak, Bk, Ck, Dk,
                    inputs=[f"y[{i}]" for i in range(nmeas)],
                    outputs=[f"u[{i}]" for i in range(ncon)], name="K_lmi")

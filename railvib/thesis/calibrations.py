@@ -256,7 +256,8 @@ def fit(p: VehicleParams, regulator: str = "state_only") -> Calibration:
         prev = (ld, val)
     else:
         raise ValueError("no lever arm in 0.02-1 m reproduces the Table 7.2 voltage")
-    d_p = math.exp(optimize.brentq(g, prev[0], ld, xtol=1e-6))
+    # tight: chapter 8's H-infinity accelerations amplify a change of d_p about 50x
+    d_p = math.exp(optimize.brentq(g, prev[0], ld, xtol=1e-12, rtol=1e-12))
     pz = with_gain_product(gain, d_p)
     q1 = sd.fit_weight(p, cfgs[1], pz, _damping_target(1), regulator)
     q = (q1[0], q1[1]) + tuple(sd.fit_weight(p, cfgs[n], pz, _damping_target(n), regulator)[0]

@@ -104,6 +104,8 @@ for _key, (_table, _err, _rows) in _TABLES.items():
             _dec = _DECIMALS.get((_key, _row, _out), 2)
             _notes = MODEL_READINGS + ("E1", _err) + (("E8.1", "E8.2") if _key in ("8.1", "8.2")
                                                       else ("E8.1",))
+            if _key == "8.3":
+                _notes += ("E8.6",)            # the level above gamma_opt, not printed
             PUBLISHED.append(Published(
                 _table, _row, _label, _value, _UNITS[_out.split("_")[0]], _dec,
                 ("ch8_rms", _key, _piezo, _out), 8, tuple(dict.fromkeys(_notes))))

@@ -35,7 +35,7 @@ from railvib.params import VehicleParams, thesis_defaults
 
 __all__ = ["THESIS_SPEED_KMH", "THESIS_ROUGHNESS", "CHAPTERS", "KNOBS", "Knob", "check_knobs",
            "display_value", "operating_point", "knob_defaults", "unit_label", "changed", "beside",
-           "banner"]
+           "caption", "banner"]
 
 #: The thesis's running speed in km/h (the default of every ``speed_kmh``).
 THESIS_SPEED_KMH = round(thesis_defaults().speed * 3.6, 9)
@@ -280,6 +280,38 @@ def beside(your_run: Callable, knobs: dict, decimals: int | None = 3) -> pd.Data
     else:
         out = base
     return out if decimals is None else out.round(decimals)
+
+
+def caption(your_run: Callable, values: dict, *names: str) -> str:
+    """Where a result was computed: the knobs ``names`` at ``values``.
+
+    Parameters
+    ----------
+    your_run : callable
+        The chapter's ``your_run`` (its defaults are the thesis's conditions).
+    values : dict
+        Knob values (the parameters cell's, or the defaults).
+    *names : str
+        The knobs the result depends on; none for a result no knob changes.
+
+    Returns
+    -------
+    str
+        For example ``"at 198 km/h, Ω_v = 2.5e-07 m (the thesis's conditions)"``
+        or ``"at 300 km/h, Ω_v = 2.5e-07 m (your run; thesis: 198 km/h)"``.
+    """
+    def show(n, v):
+        if n == "speed_kmh":
+            return f"{v:g} km/h"
+        if n == "track_roughness":
+            return f"Ω_v = {v:.2g} m"
+        return f"{n} = {display_value(v)} {KNOBS[n].unit}".rstrip()
+    if not names:
+        return "at the thesis's conditions (no knob of this page changes it)"
+    diff = changed(your_run, {n: values[n] for n in names})
+    note = ("your run; thesis: " + ", ".join(show(n, d) for n, (d, _) in diff.items())
+            if diff else "the thesis's conditions")
+    return "at " + ", ".join(show(n, values[n]) for n in names) + f" ({note})"
 
 
 def banner(your_run: Callable, knobs: dict) -> str:
