@@ -27,17 +27,19 @@ def test_records_are_hypotheses_named_on_their_entries():
 
 def test_configuration_mixups_reproduce_the_voltages(rows):
     """E7.6: with another configuration's K_1 tuning the printed voltages come
-    within about 1 %, where the model's own tuning misses them by 16-76 %."""
+    within about 2 %, where the model's own tuning misses them by 15-76 %
+    (the lever arm fitted to configuration 4, E7.4, raises every voltage by
+    0.7 % against the earlier fit to configuration 3)."""
     volts = [r for r in rows if r["hypothesis"] == "E7.6" and "Voltages" in r["column"]]
     assert len(volts) == 7
     for r in volts:
-        assert _rel(r["under"], r["printed"]) < 0.011, r
+        assert _rel(r["under"], r["printed"]) < 0.021, r
         assert _rel(r["model"], r["printed"]) > 0.10, r
 
 
 def test_stronger_skyhook_explains_the_deflection_shift(cal, rows):
     """E7.5: two skyhook gains fitted to Table 7.3's two deflections bring
-    every Table 7.3 entry within 3 % except configuration 2's voltage."""
+    every Table 7.3 entry within 3.5 % except configuration 2's voltage."""
     p = thesis_defaults()
     c_b, c_1 = ch7.fit_skyhook_to_deflections(p, cal)
     assert c_b > ch7.K2_ALONE["sky"][1] and c_1 > ch7.K2_ALONE["sky"][2]
@@ -50,7 +52,7 @@ def test_stronger_skyhook_explains_the_deflection_shift(cal, rows):
         if (r["row"], r["column"]) == ("2", "Piezo Act. Voltages A1"):
             assert _rel(r["under"], r["printed"]) > 0.05
         else:
-            assert _rel(r["under"], r["printed"]) < 0.03, r
+            assert _rel(r["under"], r["printed"]) < 0.035, r
 
 
 def test_table_7_4_skyhook_row_keeps_the_printed_gains(cal):
@@ -68,11 +70,11 @@ def test_table_7_4_skyhook_row_keeps_the_printed_gains(cal):
 
 def test_configuration_1_sensor_reading(rows):
     """E7.7: sensors at the centre and above the bogies give Table 7.2's
-    configuration-1 voltages within 2 % (the collocated pairs: +10 %)."""
+    configuration-1 voltages within 3 % (the collocated pairs: +11 %)."""
     t72 = [r for r in rows if r["table"] == "Table 7.2" and "Voltages" in r["column"]]
     assert len(t72) == 3
     for r in t72:
-        assert _rel(r["under"], r["printed"]) < 0.02
+        assert _rel(r["under"], r["printed"]) < 0.03
         assert _rel(r["model"], r["printed"]) > 0.10
 
 

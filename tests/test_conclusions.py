@@ -38,10 +38,16 @@ def test_table_9_1_is_the_improvement_over_the_passive_vehicle(printed, strategy
             (strategy, out)
 
 
-def test_reproduced_improvements_within_their_class():
+def test_derived_improvements_judged_by_the_strict_rule():
+    """Chapter 9's percentages are judged by the strict rule alone: the H2 and
+    MPC rows and D_2 are within it; the H-infinity row (whose accelerations
+    miss Table 8.3) and D_1's sides are not."""
     rows = scorecard.entries(chapters=[9])
     assert len(rows) == 18
-    assert all(r["status"] == "ok" for r in rows), [r for r in rows if r["status"] != "ok"]
+    assert all(r["class"] == "derived" and not r["allowance"]["propagated"] for r in rows)
+    miss = {(r["row"], r["column"]) for r in rows if r["status"] == "miss"}
+    assert {("H_inf", c) for c in ("Center (%)", "Left (%)", "Right (%)")} <= miss
+    assert {row for row, _ in miss} <= {"H_inf", "D_1"}
 
 
 def test_unknown_strategy_raises(p, cal):

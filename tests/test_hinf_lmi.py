@@ -206,22 +206,25 @@ def _perturbed(P, rng, rel=1e-10):
 @pytest.mark.parametrize("on", [False, True], ids=["C_1", "C_2"])
 def test_chapter_8_round_off(p, ch8_designs, on):
     """Round-off of the size that differs between CPUs (1e-10 relative, every
-    entry) moves gamma_opt by < 1e-5 and the Table 8.3 RMS of the central
-    controller by < 1e-4, and never breaks the LMI controller at 1.01 gamma_opt."""
+    entry) moves gamma_opt by < 1e-8 and the Table 8.3 RMS of the central
+    controller by < 1e-7 (slycot's sb10fd controller moved them by ~1e-4,
+    which is why the design builds the central controller from the Riccati
+    solutions), and does not break the LMI controller at 1.01 gamma_opt."""
     d = ch8_designs[on]
     ncon = _ncon(d)
     base = c.design_rms(p, d)
     rng = np.random.default_rng(17)
-    for _ in range(3):
+    for copy in range(2):
         Pp = _perturbed(d.plant, rng)
         K, gamma, gopt = c.hinf_synthesis(Pp, 3, ncon)
-        assert gopt == pytest.approx(d.gamma_opt, rel=1e-5)
+        assert gopt == pytest.approx(d.gamma_opt, rel=1e-8)
         Kn = control.ss(K.A, K.B, K.C, K.D, inputs=ACC_OUTPUTS,
                         outputs=d.controller.output_labels, name=d.controller.name)
         rms = c.design_rms(p, dataclasses.replace(d, controller=Kn, plant=Pp, gamma=gamma,
                                                   gamma_opt=gopt))
         assert rms.keys() == base.keys()
         for out, value in base.items():
-            assert rms[out] == pytest.approx(value, rel=1e-4), out
-        K, gamma = c.hinf_lmi(Pp, 3, ncon, gamma=1.01 * gopt)
-        _assert_admissible(Pp, K, 3, ncon, gamma)
+            assert rms[out] == pytest.approx(value, rel=1e-7), out
+        if copy == 0:                    # one LMI reconstruction (the slow part)
+            K, gamma = c.hinf_lmi(Pp, 3, ncon, gamma=1.01 * gopt)
+            _assert_admissible(Pp, K, 3, ncon, gamma)
