@@ -121,7 +121,9 @@ def test_rerun_chapter_3_end_to_end(dev, tmp_path):
     # thesis conditions: 5.4283e-04 (m/s)^2/Hz at 198 km/h; linear in speed
     level = velocity_psd_level(result["notebook"])
     assert level == pytest.approx(5.4283e-4 * 250 / 198, rel=1e-3)
-    assert "velocity PSD level (3.9):  6.8539e-04" in Path(result["html"]).read_text()
+    html = Path(result["html"]).read_text()
+    assert "velocity PSD level (3.9):  6.8539e-04" in html
+    assert "{glue" not in html                       # glued numbers written into the prose
     lines = dev.summary(result["notebook"])
     assert lines[0].startswith("your run")
     assert any("time domain (seeded record)" in line for line in lines)
