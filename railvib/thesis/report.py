@@ -7,12 +7,11 @@ without re-implementing the layout in every notebook.
 from __future__ import annotations
 
 import math
-import textwrap
 
 import pandas as pd
 
 __all__ = ["scorecard_frame", "side_by_side", "status_counts", "print_comparison",
-           "scorecard_figure", "calibration_frame", "STATUS_STYLE", "TIERS", "TIER_STYLE",
+           "scorecard_figure", "calibration_frame", "TIERS", "TIER_STYLE",
            "tier", "tier_counts", "chosen_readings_frame", "propagated_frame", "folded_tables"]
 
 
@@ -158,29 +157,6 @@ def print_comparison(rows: list[dict], table: str, *, row_width: int = 20,
             print(f"{r['row'][:row_width]:{row_width}s} {r['column'][:column_width]:{column_width}s} "
                   f"{r['thesis']:{number_width}.{digits}f} {r['reproduced']:{number_width}.{digits}f}  "
                   f"{r['status']}")
-
-
-#: Marker and colour of each scorecard status in :func:`scorecard_figure`.
-STATUS_STYLE = {
-    "ok": {"marker": "o", "color": "tab:green"},
-    "miss": {"marker": "s", "color": "tab:red"},
-    "fitted": {"marker": "D", "color": "tab:blue"},
-    "erratum": {"marker": "^", "color": "0.45"},
-}
-
-
-def _shorten(text: str, width: int) -> str:
-    """``text`` cut in the middle to ``width`` characters (ends kept: they tell
-    left from right and A1 from A2)."""
-    text = " ".join(str(text).split())
-    if len(text) <= width:
-        return text
-    head = (width - 1) // 2
-    return text[:head] + "\u2026" + text[len(text) - (width - 1 - head):]
-
-
-def _miss_label(r: dict) -> str:
-    return f"{_shorten(r['column'], 15)} / {_shorten(r['row'], 13)}"
 
 
 #: Marker and colour of each tier in :func:`scorecard_figure`.
