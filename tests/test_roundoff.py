@@ -55,7 +55,7 @@ def test_every_entry_is_insensitive_to_round_off_level_changes(p, cal):
         w, e = again[key], entries[key]
         if e.erratum is not None:        # an impossible printed value (e.g. E5.1's exact zeros)
             continue
-        allowance = max(0.02 * abs(e.thesis), 10.0 ** (-e.decimals))
+        allowance = scorecard.strict_allowance(e)
         share = next((v_ for k_, v_ in SOLVER_LIMITED.items() if key.startswith(k_)),
                      SHARE_OF_ALLOWANCE)
         if not abs(w - v) <= share * allowance:

@@ -14,7 +14,7 @@ import json
 
 from . import cache
 
-__all__ = ["select", "headline", "format_headline", "format_table", "main"]
+__all__ = ["CLASSES", "select", "headline", "format_headline", "format_table", "main"]
 
 
 def select(rows: list[dict], chapters=None, status=None) -> list[dict]:
@@ -41,8 +41,9 @@ def _all_rows() -> list[dict]:
     return scorecard.entries()
 
 
-#: The classes in the order the headline names them (railvib.thesis.scorecard.CLASSES).
-_CLASSES = ("prediction", "reprint", "echo", "derived", "erratum", "fitted")
+#: The classes of a scorecard entry, each entry in exactly one (railvib.thesis.scorecard
+#: module doc); here, in the standard-library module, so that both can read them.
+CLASSES = ("prediction", "reprint", "echo", "derived", "erratum", "fitted")
 
 
 def headline(rows: list[dict] | None = None) -> dict:
@@ -63,7 +64,7 @@ def headline(rows: list[dict] | None = None) -> dict:
     for r in ok:
         for rid in r["chosen_readings"]:
             by_reading[rid] = by_reading.get(rid, 0) + 1
-    h = {"entries": len(rows), **{c: sum(r["class"] == c for r in rows) for c in _CLASSES},
+    h = {"entries": len(rows), **{c: sum(r["class"] == c for r in rows) for c in CLASSES},
          "ok": len(ok), "miss": sum(r["status"] == "miss" for r in pred),
          "ok_forced": sum(not r["chosen_readings"] for r in ok),
          "ok_chosen": sum(bool(r["chosen_readings"]) for r in ok),
@@ -168,7 +169,7 @@ def main(argv=None) -> int:
     elif args.json:
         print(json.dumps(rows, indent=1, ensure_ascii=False, allow_nan=False))
     elif filters:
-        counts = {c: sum(r["class"] == c for r in rows) for c in _CLASSES}
+        counts = {c: sum(r["class"] == c for r in rows) for c in CLASSES}
         shown = ", ".join(f"{n} {c}" for c, n in counts.items() if n)
         print(format_table(rows, footer=f"{len(rows)} of {len(all_rows)} entries shown "
                            f"({filters}): {shown}. The whole scorecard: "

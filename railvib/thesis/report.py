@@ -10,6 +10,8 @@ import math
 
 import pandas as pd
 
+from .cli import CLASSES
+
 __all__ = ["scorecard_frame", "side_by_side", "status_counts", "print_comparison",
            "scorecard_figure", "calibration_frame", "TIERS", "TIER_STYLE",
            "tier", "tier_counts", "chosen_readings_frame", "propagated_frame", "folded_tables"]
@@ -17,7 +19,7 @@ __all__ = ["scorecard_frame", "side_by_side", "status_counts", "print_comparison
 
 #: The three tiers of a prediction, then the classes shown apart
 #: (railvib.thesis.scorecard.CLASSES), in the order the page shows them.
-TIERS = ("ok (forced)", "ok (chosen)", "miss", "reprint", "echo", "derived", "erratum", "fitted")
+TIERS = ("ok (forced)", "ok (chosen)", "miss") + CLASSES[1:]
 
 
 def tier(row: dict) -> str:

@@ -86,7 +86,7 @@ THRESHOLD = 1e-4
 #: prediction (the later entry is a ``reprint`` with ``identical_to``).
 IDENTICAL_SHARE = 1e-3
 #: The classes of :func:`entries`, each entry in exactly one.
-CLASSES = ("prediction", "reprint", "echo", "derived", "erratum", "fitted")
+CLASSES = cli.CLASSES
 
 
 def published(chapters=None) -> list[Published]:
