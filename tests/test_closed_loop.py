@@ -38,8 +38,8 @@ def test_hydraulic_loop_signals_and_stability(real_sky):
     assert real_sky.input_labels == ["w_front", "w_rear"]
     assert real_sky.output_labels == loops.LOOP_OUTPUTS + [
         "u_L_demand", "u_R_demand", "defl_rate_L", "defl_rate_R"]
-    assert any(s.startswith("actuator_L_") for s in real_sky.state_labels)
-    assert any(s.startswith("K_sky_") for s in real_sky.state_labels)
+    assert any(s.startswith("actuator_L.") for s in real_sky.state_labels)
+    assert any(s.startswith("K_sky.") for s in real_sky.state_labels)
     assert loops.is_stable(real_sky)
     assert np.all(real_sky.D == 0)
 

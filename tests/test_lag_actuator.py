@@ -79,7 +79,7 @@ def test_lag_loop_signals_and_the_ideal_limit(p, flexible):
     k_sky = skyhook(p, 12e4, 4.0)
     lag = loops.suspension_loop(flexible, k_sky, "lag", lag_corner=230.0)
     assert lag.output_labels == loops.LOOP_OUTPUTS + ["u_L_demand", "u_R_demand"]
-    assert {"actuator_L_force", "actuator_R_force"} <= set(lag.state_labels)
+    assert {"actuator_L.force", "actuator_R.force"} <= set(lag.state_labels)
     assert loops.is_stable(lag) and np.all(lag.D == 0)
     ideal = loops.rms_display(loops.suspension_loop(flexible, k_sky), p)
     fast = loops.rms_display(loops.suspension_loop(flexible, k_sky, "lag", lag_corner=1e6), p)

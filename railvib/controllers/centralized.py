@@ -86,6 +86,7 @@ from ..model import vehicle, ACC_OUTPUTS, DEFL_OUTPUTS, OUTPUTS, CONTROL_INPUTS,
 from ..params import VehicleParams
 from ..actuators.piezo import PiezoParams, resolve
 from ..actuators.placement import Configuration
+from .design import Design as ControllerDesign, close
 
 __all__ = [
     "PIEZO_INPUTS", "MEASUREMENTS", "NOISE_INPUTS", "DISTURBANCE_INPUTS",
@@ -1260,63 +1261,23 @@ def lqg_equivalent(p: VehicleParams, weights: Weights, piezo_inputs: bool,
 
 def centralized_loop(G: control.StateSpace, controller: control.StateSpace,
                name: str | None = None) -> control.StateSpace:
-    """Vehicle ``G`` with a centralized controller, by :func:`control.interconnect`.
+    """Vehicle ``G`` with a centralized controller (:func:`railvib.controllers.design.close`).
 
     The controller reads ``acc_L, acc_C, acc_R`` and drives any of ``u_L,
-    u_R, V_1..V_3``; inputs it does not drive stay at zero. Returns inputs
-    ``w_front, w_rear`` (m/s), outputs ``acc_L, acc_C, acc_R`` (m/s^2),
-    ``defl_L, defl_R`` (m) and the controller outputs (N, V).
+    u_R, V_1..V_3``; inputs it does not drive stay at zero. A proper
+    controller (D_k != 0, e.g. from :func:`hinf_lmi`) makes an algebraic
+    loop with the vehicle's feedthrough from u to the accelerations, which
+    ``close`` solves. Returns inputs ``w_front, w_rear`` (m/s), outputs
+    ``acc_L, acc_C, acc_R`` (m/s^2), ``defl_L, defl_R`` (m) and the
+    controller outputs (N, V).
     """
     bad = [s for s in controller.input_labels if s not in G.output_labels]
     bad += [s for s in controller.output_labels if s not in G.input_labels]
     if bad:
         raise KeyError(f"controller signals {bad} do not match the vehicle")
-    if np.any(np.asarray(controller.D, float)):
-        return _feedthrough_loop(G, controller, name or f"G+{controller.name}")
-    veh = control.ss(G.A, G.B, G.C, G.D, inputs=G.input_labels, outputs=G.output_labels,
-                     states=G.state_labels, name="G")
-    ctrl = control.ss(controller.A, controller.B, controller.C, controller.D,
-                      inputs=controller.input_labels, outputs=controller.output_labels,
-                      states=controller.state_labels, name="K")
-    cl = control.interconnect([veh, ctrl], inputs=TRACK_INPUTS,
-                              outputs=OUTPUTS + list(controller.output_labels),
-                              name=name or f"G+{controller.name}", check_unused=False)
-    return control.ss(cl.A, cl.B, cl.C, cl.D, inputs=cl.input_labels,
-                      outputs=cl.output_labels, states=cl.state_labels, name=cl.name)
-
-
-def _feedthrough_loop(G: control.StateSpace, controller: control.StateSpace,
-                      name: str) -> control.StateSpace:
-    """:func:`centralized_loop` for a proper controller (D_k != 0, e.g. from
-    :func:`hinf_lmi`): with the vehicle's feedthrough from u to the measured
-    accelerations the loop is algebraic, which ``control.interconnect``
-    refuses; it is closed here explicitly, ``u = (I - D_k D_mu)^-1 (C_k x_k
-    + D_k (C_m x + D_mw w))``."""
-    gin, gout = list(G.input_labels), list(G.output_labels)
-    iu = [gin.index(s) for s in controller.output_labels]
-    iw = [gin.index(s) for s in TRACK_INPUTS]
-    im = [gout.index(s) for s in controller.input_labels]
-    io = [gout.index(s) for s in OUTPUTS]
-    A, B, C, D = (np.asarray(M, float) for M in (G.A, G.B, G.C, G.D))
-    Ak, Bk, Ck, Dk = (np.asarray(M, float) for M in (controller.A, controller.B,
-                                                     controller.C, controller.D))
-    Bu, Bw = B[:, iu], B[:, iw]
-    Cm, Dmu, Dmw = C[im], D[np.ix_(im, iu)], D[np.ix_(im, iw)]
-    M = np.linalg.inv(np.eye(len(iu)) - Dk @ Dmu)
-    Cu = M @ np.hstack([Dk @ Cm, Ck])            # u = Cu [x; x_k] + Du w
-    Du = M @ Dk @ Dmw
-    ym_x = np.hstack([Cm, np.zeros((len(im), Ak.shape[0]))]) + Dmu @ Cu
-    Acl = np.block([[A, np.zeros((A.shape[0], Ak.shape[0]))],
-                    [np.zeros((Ak.shape[0], A.shape[0])), Ak]])
-    Acl = Acl + np.vstack([Bu @ Cu, np.zeros((Ak.shape[0], Acl.shape[1]))])
-    Acl[A.shape[0]:] += Bk @ ym_x
-    Bcl = np.vstack([Bw + Bu @ Du, Bk @ (Dmw + Dmu @ Du)])
-    Cy = np.hstack([C[io], np.zeros((len(io), Ak.shape[0]))]) + D[np.ix_(io, iu)] @ Cu
-    Dy = D[np.ix_(io, iw)] + D[np.ix_(io, iu)] @ Du
-    states = list(G.state_labels) + [f"K_{s}" for s in controller.state_labels]
-    return control.ss(Acl, Bcl, np.vstack([Cy, Cu]), np.vstack([Dy, Du]),
-                      inputs=TRACK_INPUTS, outputs=OUTPUTS + list(controller.output_labels),
-                      states=states, name=name)
+    return close(G, ControllerDesign(controller.name, (controller,)),
+                 outputs=OUTPUTS + list(controller.output_labels),
+                 name=name or f"G+{controller.name}")
 
 
 def hinf_lmi_design(p: VehicleParams, weights: Weights, piezo_inputs: bool,
@@ -1357,19 +1318,11 @@ def performance_loop(design: Design) -> control.StateSpace:
     n_R) -> z, the system whose H2 / H-infinity norm the design minimises."""
     P = design.plant
     K = design.controller
-    if np.any(np.asarray(K.D, float)):          # proper controller: algebraic loop
-        nu, nm = K.noutputs, K.ninputs
-        cl = P.lft(control.ss(K.A, K.B, K.C, K.D), nu, nm)
-        z = [s for s in P.output_labels if s.startswith("z_")]
-        return control.ss(cl.A, cl.B, cl.C, cl.D, inputs=DISTURBANCE_INPUTS + NOISE_INPUTS,
-                          outputs=z, name="Fl(P,K)")
     ctrl = control.ss(K.A, K.B, K.C, K.D, inputs=MEASUREMENTS, outputs=K.output_labels,
-                      name="K")
+                      states=K.state_labels, name="K")
     z = [s for s in P.output_labels if s.startswith("z_")]
-    cl = control.interconnect([P, ctrl], inputs=DISTURBANCE_INPUTS + NOISE_INPUTS,
-                              outputs=z, name="Fl(P,K)")
-    return control.ss(cl.A, cl.B, cl.C, cl.D, inputs=cl.input_labels,
-                      outputs=cl.output_labels, name=cl.name)
+    return close(P, ControllerDesign("K", (ctrl,)), inputs=DISTURBANCE_INPUTS + NOISE_INPUTS,
+                 outputs=z, name="Fl(P,K)")
 
 
 __all__.append("performance_loop")

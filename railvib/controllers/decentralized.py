@@ -40,6 +40,7 @@ from ..actuators.placement import Configuration
 from ..model import vehicle, ACC_OUTPUTS, OUTPUTS, CONTROL_INPUTS, TRACK_INPUTS
 from ..params import VehicleParams
 from .skyhook import skyhook
+from .design import Design, close
 
 __all__ = ["K2_KINDS", "SKYHOOK_GAINS", "suspension_controller", "decentralized_loop",
            "decentralized_rms", "improvements", "pulse_response"]
@@ -99,7 +100,7 @@ def decentralized_loop(p: VehicleParams, config: Configuration | None, k2: str |
     """
     if config is None and k2 is None and k2_controller is None:
         raise ValueError("close at least one controller (config or k2)")
-    blocks, outputs, ignore = [], list(OUTPUTS), []
+    blocks, outputs = [], list(OUTPUTS)
     if config is not None:
         G = sd.plant(p, config, piezo)
         K1 = sd.structural_damping(p, config, q_y, piezo) if k1 is None else k1
@@ -124,13 +125,9 @@ def decentralized_loop(p: VehicleParams, config: Configuration | None, k2: str |
                              "through from the forces)")
         blocks.append(K2)
         outputs += CONTROL_INPUTS
-    else:
-        ignore = list(CONTROL_INPUTS)
     outputs += volts
     name = "G" + ("+K_1" if config is not None else "") + (f"+{K2.name}" if K2 is not None else "")
-    cl = control.interconnect(blocks, inputs=TRACK_INPUTS, outputs=outputs,
-                              ignore_inputs=ignore or None, name=name)
-    return sd.renamed_states(cl)
+    return close(G, Design(name, tuple(blocks[1:])), outputs=outputs, name=name)
 
 
 def _key(q_y):

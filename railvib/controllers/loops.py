@@ -2,7 +2,8 @@
 
 :func:`suspension_loop` connects a controller (any named StateSpace whose inputs
 are vehicle outputs and whose outputs are ``u_L``, ``u_R``) to the rigid or
-flexible vehicle with :func:`control.interconnect`, either directly (ideal
+flexible vehicle with :func:`railvib.controllers.design.close` (the one loop
+builder; this is its chapter-6 form), either directly (ideal
 actuators: the force demand is the force) or through the compensated
 electro-hydraulic actuator of chapter 5 (section 6.3), or through a
 first-order lag on the force demand (:func:`lag_actuator`).
@@ -57,6 +58,7 @@ from .. import assess
 from ..actuators import hydraulic
 from ..model import vehicle, ACC_OUTPUTS, DEFL_OUTPUTS, CONTROL_INPUTS, TRACK_INPUTS
 from ..params import VehicleParams
+from .design import Design, RATE_OUTPUTS, close, is_stable
 
 __all__ = ["with_deflection_rates", "suspension_loop", "lag_actuator", "actuator_impedance",
            "is_stable", "rms_display", "force_ratio", "ACTUATORS", "RATE_OUTPUTS",
@@ -65,7 +67,6 @@ __all__ = ["with_deflection_rates", "suspension_loop", "lag_actuator", "actuator
 #: Actuator models of :func:`suspension_loop`.
 ACTUATORS = ("ideal", "hydraulic", "lag")
 
-RATE_OUTPUTS = ["defl_rate_L", "defl_rate_R"]
 #: Outputs of every closed loop (SI), namely accelerations, deflections and actual forces.
 LOOP_OUTPUTS = ACC_OUTPUTS + DEFL_OUTPUTS + CONTROL_INPUTS
 DEMAND_OUTPUTS = ["u_L_demand", "u_R_demand"]
@@ -96,14 +97,6 @@ def with_deflection_rates(sys: control.StateSpace) -> control.StateSpace:
     return control.ss(A, B, np.vstack([C, Cd @ A]), np.vstack([D, np.zeros_like(Dr)]),
                       inputs=sys.input_labels, outputs=labels + RATE_OUTPUTS,
                       states=sys.state_labels, name=sys.name)
-
-
-def _renamed(sys, inputs=None, outputs=None, name=None):
-    """Same matrices and state names, new signal names."""
-    return control.ss(sys.A, sys.B, sys.C, sys.D,
-                      inputs=list(inputs or sys.input_labels),
-                      outputs=list(outputs or sys.output_labels),
-                      states=list(sys.state_labels), name=name or sys.name)
 
 
 def _check_corner(lag_corner) -> float:
@@ -224,36 +217,14 @@ def suspension_loop(plant: control.StateSpace, controller: control.StateSpace,
     name = name or f"{plant.name}+{controller.name}" + (
         "" if actuator == "ideal" else f"+{actuator}")
     plant_outputs = [o for o in ACC_OUTPUTS + DEFL_OUTPUTS if o in plant.output_labels]
-    plant_keep = _renamed(plant)        # own copy, so names cannot clash
-    if actuator == "ideal":
-        return control.interconnect([plant_keep, controller], inputs=TRACK_INPUTS,
-                                    outputs=plant_outputs + CONTROL_INPUTS, name=name)
-    ctrl = _renamed(controller, outputs=[f"{u}_demand" for u in controller.output_labels])
-    if actuator == "lag":
-        blocks = [plant_keep, ctrl] + [
-            _renamed(lag_actuator(lag_corner), inputs=[f"u_{side}_demand"],
-                     outputs=[f"u_{side}"], name=f"actuator_{side}")
-            for side in ("L", "R")]
-        return control.interconnect(blocks, inputs=TRACK_INPUTS,
-                                    outputs=plant_outputs + CONTROL_INPUTS + DEMAND_OUTPUTS,
-                                    name=name)
-    plant_r = with_deflection_rates(plant)
-    blocks = [plant_r, ctrl]
-    for side in ("L", "R"):
-        act = hydraulic.closed_loop_actuator(hp, name=f"actuator_{side}")
-        if not velocity_coupling:
-            k = list(act.input_labels).index("force_demand")
-            act = control.ss(act.A, act.B[:, [k]], act.C, act.D[:, [k]],
-                             inputs=["force_demand"], outputs=act.output_labels,
-                             states=act.state_labels, name=act.name)
-            blocks.append(_renamed(act, inputs=[f"u_{side}_demand"],
-                                   outputs=[f"u_{side}"], name=f"actuator_{side}"))
-            continue
-        blocks.append(_renamed(act, inputs=[f"u_{side}_demand", f"defl_rate_{side}"],
-                               outputs=[f"u_{side}"], name=f"actuator_{side}"))
-    return control.interconnect(blocks, inputs=TRACK_INPUTS,
-                                outputs=plant_outputs + CONTROL_INPUTS
-                                + DEMAND_OUTPUTS + RATE_OUTPUTS, name=name)
+    outputs = plant_outputs + CONTROL_INPUTS
+    if actuator != "ideal":
+        outputs += DEMAND_OUTPUTS
+    if actuator == "hydraulic":
+        outputs += RATE_OUTPUTS
+    return close(plant, Design(controller.name, (controller,)), actuator, hp=hp,
+                 velocity_coupling=velocity_coupling, lag_corner=lag_corner,
+                 outputs=outputs, name=name)
 
 
 def actuator_impedance(f, hp: hydraulic.HydraulicParams | None = None) -> dict:
@@ -292,12 +263,6 @@ def actuator_impedance(f, hp: hydraulic.HydraulicParams | None = None) -> dict:
     H = np.asarray(act[0, k](1j * w.ravel(), warn_infinite=False)).reshape(f.shape)
     Z = -H
     return {"f": f, "impedance": Z, "damping": Z.real, "inertance": Z.imag / w}
-
-
-def is_stable(sys: control.StateSpace) -> bool:
-    """True if every eigenvalue of A has a negative real part."""
-    A = np.asarray(sys.A, float)
-    return A.size == 0 or bool(np.linalg.eigvals(A).real.max() < 0)
 
 
 def rms_display(cl: control.StateSpace, p: VehicleParams, outputs=None) -> dict:

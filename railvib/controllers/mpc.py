@@ -157,6 +157,7 @@ import control
 from .. import assess
 from ..assess import to_display
 from .centralized import design_vehicle, PIEZO_INPUTS
+from .design import close, state_feedback
 from ..model import CONTROL_INPUTS, TRACK_INPUTS
 from ..params import VehicleParams
 from ..actuators.piezo import PiezoParams
@@ -587,13 +588,15 @@ def _check_gain(pl: _Plant, F):
 
 def sampled_loop(sysd, F) -> control.StateSpace:
     """Discrete closed loop of the vehicle with u = F x: inputs ``w_front,
-    w_rear`` (m/s), outputs (8.40) then the controls (N, V), ``dt = Ts``."""
+    w_rear`` (m/s), outputs (8.40) then the controls (N, V), ``dt = Ts``
+    (:func:`railvib.controllers.design.close` of the sampled design)."""
     pl = _as_plant(sysd)
-    F, Acl = _check_gain(pl, F)
-    C = np.vstack([pl.C + pl.D1u @ F, F])
-    return control.ss(Acl, pl.B1, C, np.zeros((C.shape[0], 2)), pl.Ts,
-                      inputs=list(TRACK_INPUTS), outputs=MPC_OUTPUTS + list(pl.inputs),
-                      states=list(pl.states), name="vehicle_d+F")
+    F, _ = _check_gain(pl, F)
+    D = np.hstack([pl.D1u, np.zeros((pl.C.shape[0], 2))])
+    plant = control.ss(pl.A, np.hstack([pl.B2, pl.B1]), pl.C, D, pl.Ts, inputs=list(pl.inputs) + list(TRACK_INPUTS), outputs=MPC_OUTPUTS,
+                       states=list(pl.states), name="vehicle_d")
+    law = state_feedback("F", F, pl.inputs, sample_time=pl.Ts)
+    return close(plant, law, name="vehicle_d+F")
 
 
 def _stein(A, S):

@@ -373,9 +373,8 @@ def close_k1(p: VehicleParams, config: Configuration, controller: control.StateS
     if sorted(K.output_labels) != sorted(volts) or sorted(K.input_labels) != sorted(sens):
         raise ValueError(f"controller must map {sens} to {volts}, got "
                          f"{list(K.input_labels)} -> {list(K.output_labels)}")
-    cl = control.interconnect([G, K], inputs=TRACK_INPUTS, outputs=OUTPUTS + volts + sens,
-                              ignore_inputs=CONTROL_INPUTS, name=name)
-    return renamed_states(cl)
+    from .design import Design, close
+    return close(G, Design(K.name, (K,)), outputs=OUTPUTS + volts + sens, name=name)
 
 
 def flexible_modes(cl: control.StateSpace, p: VehicleParams, n_modes: int = 2,
