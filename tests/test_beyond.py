@@ -1,4 +1,5 @@
-"""Tests of chapter 10 (railvib.thesis.beyond) and railvib.robustness."""
+"""Tests of chapter 10 (railvib.thesis.beyond), its studies (railvib.studies) and
+railvib.robustness."""
 
 import math
 from dataclasses import replace
@@ -6,15 +7,23 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from railvib import assess, comfort, robustness
-from railvib.controllers import loops
-from railvib.thesis import beyond, ch7, ch8
+from railvib import assess, comfort, robustness, studies
+from railvib.thesis import beyond, ch7, ch8, designs
 
 NAMES = ("passive", "K_sky", "K_LQG", "K_1+K_LQG", "H2", "MPC")
 
 
-def test_loops_reproduce_thesis_layer(p, cal):
-    L = beyond.loops_at(p, cal, ("K_1", "K_1+K_LQG", "H2"))
+@pytest.fixture(scope="module")
+def setup(p):
+    return beyond.setup(p)
+
+
+def loops_at(setup, names):
+    return {n: studies.loop(setup, d) for n, d in designs.designs(setup, names).items()}
+
+
+def test_loops_reproduce_thesis_layer(p, cal, setup):
+    L = loops_at(setup, ("K_1", "K_1+K_LQG", "H2"))
     acc = {n: assess.to_display(assess.rms(cl, p, ["acc_C"]))["acc_C"] for n, cl in L.items()}
     assert acc["K_1"] == pytest.approx(ch7.rms(p, cal, 3, None)["acc_C"], rel=1e-6)
     assert acc["K_1+K_LQG"] == pytest.approx(ch7.rms(p, cal, 3, "LQG")["acc_C"], rel=1e-6)
@@ -26,15 +35,16 @@ def test_mpc_continuous_close_to_sampled(p, cal):
     assert c["continuous"] == pytest.approx(c["sampled"], rel=0.02)
 
 
-def test_comfort_table_orders_controllers(p, cal):
-    rows = {r["controller"]: r for r in beyond.comfort_table(p, cal, ("passive", "K_LQG"))}
+def test_comfort_table_orders_controllers(setup):
+    rows = {r["controller"]: r for r in studies.comfort_table(
+        setup, designs.designs(setup, ("passive", "K_LQG")), labels=beyond.LABELS)}
     passive, lqg = rows["G (passive)"], rows["G + K_LQG"]
     assert lqg["N_MV_z"] < passive["N_MV_z"] and lqg["Wz"] < passive["Wz"]
     assert lqg["EN 12299"] == "very comfortable"
 
 
-def test_fast_loop_matches_interconnect(p, cal):
-    L = beyond.loops_at(p, cal, NAMES)
+def test_fast_loop_matches_close(p, cal, setup):
+    L = loops_at(setup, NAMES)
     for name in NAMES:
         plant, fb = beyond.robustness_setup(p, cal, name)
         a = comfort.ride_indices(robustness.closed_loop(plant(p), fb), p)
@@ -75,14 +85,17 @@ def test_unstable_draw_is_reported(p, cal):
         assert math.isnan(out["rms"])
 
 
-def test_sensitivity_and_actuator_effect(p, cal):
-    mc = beyond.robustness_study(p, cal, ("K_sky", "K_1"), 60, seed=4, backend="sequential")
-    s = beyond.sensitivity(mc["K_sky"])
-    assert set(s) == set(beyond._DRAWN) and all(-1 <= v <= 1 for v in s.values())
+def test_sensitivity_and_actuator_effect(p, setup):
+    mc_s = beyond.mc_setup(p)
+    mc = studies.monte_carlo(mc_s, designs.designs(mc_s, ("K_sky", "K_1")), 60, seed=4,
+                             backend="sequential")
+    s = studies.sensitivity(mc["K_sky"])
+    assert set(s) == set(studies.robust.DRAWN) and all(-1 <= v <= 1 for v in s.values())
     # K_1 drives only the piezo stacks: its loop has no force actuator to perturb.
-    assert beyond.sensitivity(mc["K_1"])["actuator corner"] == 0.0
+    assert studies.sensitivity(mc["K_1"])["actuator corner"] == 0.0
     assert np.isnan(mc["K_1"]["lag_corner"]).all()
-    rows = {r["controller"]: r for r in beyond.actuator_effect(p, cal, ("K_sky", "K_1"))}
+    rows = {r["controller"]: r for r in studies.actuator_effect(
+        setup, designs.designs(setup, ("K_sky", "K_1")), beyond.ACTUATOR_CORNER)}
     assert rows["K_1"]["lag x0.5"] == pytest.approx(rows["K_1"]["ideal"], rel=1e-9)
     sky = rows["K_sky"]
     assert sky["lag x0.5"] != pytest.approx(sky["ideal"], rel=1e-4)
@@ -101,16 +114,16 @@ def test_your_run_contract(cal):
     assert a.equals(b)
 
 
-def test_speed_sweep_and_dips(p, cal):
-    rows = beyond.speed_sweep(p, cal, [150, 300], names=("passive", "K_LQG"), redesign=("K_LQG",))
+def test_speed_sweep_and_dips(p, setup):
+    rows = studies.speed_sweep(setup, designs.designs(setup, ("passive", "K_LQG")), [150, 300],
+                               designs.factories(("K_LQG",)))
     assert len(rows) == 6 and all(r["stable"] for r in rows)
-    nominal = replace(p, speed=p.speed)
-    dips = beyond.wheelbase_dips(nominal, 2)
+    dips = studies.wheelbase_dips(setup, 2)
     assert dips[1] == pytest.approx(p.speed / p.bogie_spacing)
 
 
-def test_spillover_runs(p, cal):
-    rows = beyond.spillover(p, cal, modes=(2, 4), names=("passive", "K_rLQG"))
+def test_spillover_runs(setup):
+    rows = studies.spillover(setup, designs.designs(setup, ("passive", "K_rLQG")), modes=(2, 4))
     assert {r["modes"] for r in rows} == {2, 4}
     assert all(isinstance(r["stable"], bool) for r in rows)
 
@@ -143,11 +156,19 @@ from railvib import saturation, track  # noqa: E402
 
 
 @pytest.fixture(scope="module")
-def lqg_loop(p, cal):
-    return beyond.saturation_loop(p, cal, "K_LQG")
+def lqg_loop(setup):
+    return studies.saturation_loop(setup, designs.design("K_LQG", setup))
 
 
-def test_commanded_loop_is_the_linear_loop(p, cal, lqg_loop):
+FORCE_LIMIT = 4e3      # N, section 6.2.2's "control force <= 4 kN"
+
+
+def test_setup_limits_are_the_thesis_constraints(setup):
+    assert setup.limits.force == FORCE_LIMIT and setup.limits.voltage == 1e3
+    assert setup.limits.deflection == 12e-3
+
+
+def test_commanded_loop_is_the_linear_loop(p, cal, setup, lqg_loop):
     plant, fb = beyond.robustness_setup(p, cal, "K_LQG")
     plain = robustness.closed_loop(plant(p), fb)
     a = assess.rms(plain, p, ["acc_C", "defl_L"])
@@ -155,7 +176,7 @@ def test_commanded_loop_is_the_linear_loop(p, cal, lqg_loop):
     assert b["acc_C"] == pytest.approx(a["acc_C"], rel=1e-9)
     assert saturation.commands(lqg_loop) == ["u_L", "u_R"]
     # The command the loop reports is the force the controller drives.
-    u = assess.rms(beyond.loops_at(p, cal, ("K_LQG",))["K_LQG"], p, ["u_L"])["u_L"]
+    u = assess.rms(loops_at(setup, ("K_LQG",))["K_LQG"], p, ["u_L"])["u_L"]
     assert saturation.command_rms(lqg_loop, p)["u_L"] == pytest.approx(u, rel=1e-8)
 
 
@@ -172,7 +193,7 @@ def test_gaussian_exceedance_matches_long_linear_run(p, lqg_loop):
 
 
 def test_saturation_roughness_is_the_sqrt_scaling(p, lqg_loop):
-    lim = {"u_L": beyond.FORCE_LIMIT, "u_R": beyond.FORCE_LIMIT}
+    lim = {"u_L": FORCE_LIMIT, "u_R": FORCE_LIMIT}
     r = saturation.saturation_roughness(lqg_loop, p, lim, 0.01)
     sig = saturation.command_rms(lqg_loop, p)
     z = math.sqrt(2) * float(erfcinv(0.01))
@@ -183,9 +204,9 @@ def test_saturation_roughness_is_the_sqrt_scaling(p, lqg_loop):
         assert at[u] == pytest.approx(0.01, rel=1e-6)
 
 
-def test_clipping_never_exceeds_the_limit(p, cal, lqg_loop):
-    lim = beyond.actuator_limits(cal, lqg_loop)
-    assert lim == {"u_L": beyond.FORCE_LIMIT, "u_R": beyond.FORCE_LIMIT}
+def test_clipping_never_exceeds_the_limit(p, setup, lqg_loop):
+    lim = studies.actuator_limits(setup, lqg_loop)
+    assert lim == {"u_L": FORCE_LIMIT, "u_R": FORCE_LIMIT}
     run = saturation.simulate(lqg_loop, replace(p, track_roughness=4 * p.track_roughness),
                               lim, 20.0, seed=1, outputs=["acc_C", "cmd_u_L"])
     for u, L in lim.items():
@@ -212,13 +233,14 @@ def test_no_clipping_reproduces_the_linear_run(p, cal, lqg_loop):
         np.testing.assert_allclose(lin["y"][o], ref[o], rtol=0, atol=1e-9 * np.max(np.abs(ref[o])))
 
 
-def test_saturation_onset_and_clipping_comfort(p, cal):
-    rows = beyond.saturation_onset(p, cal, ("K_LQG",), duration=30.0)
+def test_saturation_onset_and_clipping_comfort(setup):
+    lqg = designs.designs(setup, ("K_LQG",))
+    rows = studies.saturation_onset(setup, lqg, duration=30.0)
     first = rows[0]
     assert first["command"] in ("u_L", "u_R")
     assert first["factor"] == pytest.approx(min(r["factor"] for r in rows))
     assert 0.0 < first["clipped_time"] < 0.05
-    cc = beyond.clipping_comfort(p, cal, ("K_LQG",), factors=(1, 4), duration=20.0)
+    cc = studies.clipping_comfort(setup, lqg, factors=(1, 4), duration=20.0)
     assert [r["factor"] for r in cc] == [1, 4]
     for r in cc:
         assert r["Wb_lin_time"] == pytest.approx(r["Wb_lin"], rel=0.3)

@@ -220,8 +220,8 @@ def test_chapter_8_round_off(p, ch8_designs, on):
         assert gopt == pytest.approx(d.gamma_opt, rel=1e-8)
         Kn = control.ss(K.A, K.B, K.C, K.D, inputs=ACC_OUTPUTS,
                         outputs=d.controller.output_labels, name=d.controller.name)
-        rms = c.design_rms(p, dataclasses.replace(d, controller=Kn, plant=Pp, gamma=gamma,
-                                                  gamma_opt=gopt))
+        rms = c.design_rms(p, dataclasses.replace(
+            d, blocks=(Kn,), info={**d.info, "plant": Pp, "gamma": gamma, "gamma_opt": gopt}))
         assert rms.keys() == base.keys()
         for out, value in base.items():
             assert rms[out] == pytest.approx(value, rel=1e-7), out

@@ -1,8 +1,15 @@
 """The layers of railvib, checked on the source.
 
-(a) Imports: physics (``railvib/*.py``) < ``railvib.actuators`` <
-``railvib.controllers`` < ``railvib.thesis``; a module imports only from its
-own layer or the layers below it.
+(a) Imports: physics (``railvib/*.py``, the frozen ``Setup`` among them) <
+``railvib.actuators`` < ``railvib.controllers`` < ``railvib.studies`` <
+``railvib.thesis``; a module imports only from its own layer or the layers
+below it. ``railvib.thesis.printed`` holds data only.
+
+(a') One loop builder: no module but :mod:`railvib.controllers.design` closes
+a loop (``control.interconnect``, ``feedback``, ``lft``), apart from the
+component assemblies listed in :data:`ASSEMBLIES` with the reason. (The
+Monte Carlo's matrix form of the loop, ``railvib.robustness``, builds no
+system; tests/test_robustness_fast.py checks it against ``close``.)
 
 (b) No thesis result outside ``railvib/thesis/``: no ``.py`` file of the
 package outside the thesis layer (physics, actuators, controllers, the
@@ -92,14 +99,17 @@ def _layer_files():
     physics = [f for f in sorted(PACKAGE.glob("*.py")) if f.name not in ("__init__.py", "__main__.py")]
     actuators = sorted((PACKAGE / "actuators").glob("*.py"))
     controllers = sorted((PACKAGE / "controllers").glob("*.py"))
-    return {"physics": physics, "actuators": actuators, "controllers": controllers}
+    studies = sorted((PACKAGE / "studies").glob("*.py"))
+    return {"physics": physics, "actuators": actuators, "controllers": controllers,
+            "studies": studies}
 
 
 #: Packages each layer must not import.
 FORBIDDEN = {
-    "physics": ("railvib.thesis", "railvib.actuators", "railvib.controllers"),
-    "actuators": ("railvib.thesis", "railvib.controllers"),
-    "controllers": ("railvib.thesis",),
+    "physics": ("railvib.thesis", "railvib.actuators", "railvib.controllers", "railvib.studies"),
+    "actuators": ("railvib.thesis", "railvib.controllers", "railvib.studies"),
+    "controllers": ("railvib.thesis", "railvib.studies"),
+    "studies": ("railvib.thesis",),
 }
 
 
@@ -133,10 +143,13 @@ def test_every_layer_has_modules():
     assert {f.stem for f in files["actuators"]} >= {"hydraulic", "piezo", "placement"}
     assert {f.stem for f in files["controllers"]} >= {"skyhook", "lqg", "loops",
                                                      "structural_damping", "decentralized",
-                                                     "centralized", "mpc"}
+                                                     "centralized", "mpc", "design"}
+    assert {f.stem for f in files["physics"]} >= {"setup"}
+    assert {f.stem for f in files["studies"]} >= {"common", "ride", "speed", "modes", "robust",
+                                                 "limits"}
 
 
-@pytest.mark.parametrize("layer", ["physics", "actuators", "controllers"])
+@pytest.mark.parametrize("layer", ["physics", "actuators", "controllers", "studies"])
 def test_no_module_imports_a_higher_layer(layer):
     bad = {}
     for f in _layer_files()[layer]:
@@ -145,6 +158,52 @@ def test_no_module_imports_a_higher_layer(layer):
         if hits:
             bad[str(f.relative_to(ROOT))] = hits
     assert not bad, bad
+
+
+#: Modules that interconnect systems without closing a vehicle loop -> why.
+ASSEMBLIES = {
+    "railvib/actuators/hydraulic.py":
+        "the actuator's own inner force loop (servo-valve, compensator), a component of the plant",
+    "railvib/controllers/skyhook.py":
+        "the skyhook controller's estimator chain (open: accelerations in, forces out)",
+    "railvib/controllers/centralized.py":
+        "the generalized plant P of (8.19): the vehicle with weights, open at u and y",
+}
+LOOP_CALLS = ("interconnect", "feedback", "lft")
+
+
+def _loop_calls(source: str) -> list:
+    """Calls ``control.<interconnect|feedback|lft>(...)`` or ``<sys>.feedback(...)``,
+    ``<sys>.lft(...)`` in ``source``: (line, name)."""
+    out = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) \
+                and node.func.attr in LOOP_CALLS:
+            receiver = node.func.value
+            if isinstance(receiver, ast.Name) and receiver.id == "robustness":
+                continue          # robustness.feedback stacks controllers, closes nothing
+            out.append((node.lineno, node.func.attr))
+    return out
+
+
+def test_loop_call_scanner():
+    src = ("import control\ncl = control.interconnect([a, b])\nx = G.lft(K)\ny = f(G)\n"
+           "fb = robustness.feedback(K)\nz = control.feedback(G, K)\n")
+    assert sorted(_loop_calls(src)) == [(2, "interconnect"), (3, "lft"), (6, "feedback")]
+
+
+def test_no_loop_is_built_outside_close():
+    bad = {}
+    for f in sorted(PACKAGE.rglob("*.py")):
+        rel = f.relative_to(ROOT).as_posix()
+        if SKIP_DIRS & set(f.parts) or rel in ASSEMBLIES or rel == "railvib/controllers/design.py":
+            continue
+        hits = _loop_calls(f.read_text())
+        if hits:
+            bad[rel] = hits
+    assert not bad, bad
+    for rel in ASSEMBLIES:
+        assert _loop_calls((ROOT / rel).read_text()), f"{rel} no longer needs its exception"
 
 
 # ---------------------------------------------------------------------------

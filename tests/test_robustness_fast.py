@@ -3,7 +3,8 @@
 Three routes to the same numbers on perturbed vehicles: the fast one (an
 affine plant, the loop from matrix blocks, one Schur form for the Lyapunov
 solves), the reference one (the model builder, ``closed_loop``,
-``comfort.ride_indices``) and control.interconnect (``beyond.close``, and
+``comfort.ride_indices``) and the one loop builder
+(:func:`railvib.controllers.design.close`, through ``studies.loop`` and
 ``loops.suspension_loop`` for the lag actuators).
 """
 
@@ -13,9 +14,9 @@ import control
 import numpy as np
 import pytest
 
-from railvib import comfort, model, robustness
+from railvib import comfort, model, robustness, studies
 from railvib.controllers import loops
-from railvib.thesis import beyond
+from railvib.thesis import beyond, designs
 
 NAMES = ("passive", "K_sky", "K_LQG", "K_1+K_LQG", "H2", "MPC")
 RTOL = 2e-9
@@ -34,15 +35,16 @@ def test_fast_equals_reference(p, cal, actuator):
         np.testing.assert_array_equal(fast["actuator"], ref["actuator"])
 
 
-def test_fast_equals_interconnect(p, cal):
-    """Perturbed vehicles, ideal actuators: control.interconnect loops."""
+def test_fast_equals_close(p, cal):
+    """Perturbed vehicles, ideal actuators: the loops of design.close."""
     draws = robustness.draw(p, 3, seed=4)
+    setup = beyond.setup(p)
     for name in NAMES:
-        spec = beyond.controllers(p, cal, (name,))[name]
+        design = designs.design(name, setup)
         plant, fb = beyond.robustness_setup(p, cal, name)
         fast = robustness.evaluate(robustness.affine_plant(plant, p), fb, draws)
         for d, r in zip(draws, fast):
-            ic = comfort.ride_indices(beyond.close(spec, d.params, cal), d.params)
+            ic = comfort.ride_indices(studies.loop(setup, design, vehicle=d.params), d.params)
             for key in ("rms", "Wb", "Wz"):
                 assert r[key] == pytest.approx(ic[key], rel=RTOL), (name, key)
 
@@ -52,7 +54,7 @@ def test_lag_actuator_equals_suspension_loop(p, cal):
     draws = robustness.draw(p, 3, seed=8)
     assert len({d.actuator for d in draws}) == 3
     for name in ("K_sky", "K_LQG"):
-        K = beyond.controllers(p, cal, (name,))[name]["k2"]
+        K = designs.design(name, beyond.setup(p)).controller
         plant, fb = beyond.robustness_setup(p, cal, name, "lag")
         fast = robustness.evaluate(robustness.affine_plant(plant, p), fb, draws)
         for d, r in zip(draws, fast):

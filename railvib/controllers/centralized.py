@@ -86,7 +86,7 @@ from ..model import vehicle, ACC_OUTPUTS, DEFL_OUTPUTS, OUTPUTS, CONTROL_INPUTS,
 from ..params import VehicleParams
 from ..actuators.piezo import PiezoParams, resolve
 from ..actuators.placement import Configuration
-from .design import Design as ControllerDesign, close
+from .design import Design, close
 
 __all__ = [
     "PIEZO_INPUTS", "MEASUREMENTS", "NOISE_INPUTS", "DISTURBANCE_INPUTS",
@@ -94,7 +94,7 @@ __all__ = [
     "constant_weights", "second_order_weight", "dynamic_weights", "hinf_weights",
     "HINF_TEXT", "HINF_CAPTION", "H2_DYNAMIC_TEXT", "H2_DYNAMIC_CAPTION",
     "design_vehicle", "generalized_plant", "h2_synthesis", "hinf_synthesis",
-    "Design", "h2_design", "hinf_design", "lqg_equivalent", "centralized_loop",
+    "h2_design", "hinf_design", "lqg_equivalent", "centralized_loop",
     "design_rms", "hinf_lmi_design",
 ]
 
@@ -1164,32 +1164,19 @@ __all__ += ["hinf_lmi", "hinf_lmi_gamma"]
 # Designs and closed loops
 # ---------------------------------------------------------------------------
 
-@dataclass(frozen=True)
-class Design:
-    """A centralized design.
-
-    * ``controller``: named StateSpace, inputs ``acc_L, acc_C, acc_R``
-      (m/s^2), outputs ``u_L, u_R`` (N) [``V_1..V_3`` (V)]; u = K y (no
-      sign flip);
-    * ``plant``: the generalized plant P it was designed on (named);
-    * ``vehicle``: the design vehicle (named), also the evaluation model;
-    * ``weights``: the :class:`Weights`;
-    * ``method``: ``"h2"``, ``"hinf"`` (central, Riccati) or ``"hinf_lmi"``
-      (:func:`hinf_lmi_design`);
-    * ``gamma``: H-infinity level the controller guarantees (nan for H2);
-    * ``gamma_opt``: optimal level found by the bisection (nan for H2);
-    * ``X``, ``Y``: H2 Riccati solutions (None for H-infinity).
-    """
-
-    controller: control.StateSpace
-    plant: control.StateSpace
-    vehicle: control.StateSpace
-    weights: Weights
-    method: str
-    gamma: float = float("nan")
-    gamma_opt: float = float("nan")
-    X: np.ndarray | None = None
-    Y: np.ndarray | None = None
+def _design(K: control.StateSpace, P, G, weights, method: str, gamma=float("nan"),
+            gamma_opt=float("nan"), X=None, Y=None) -> Design:
+    """A centralized :class:`~railvib.controllers.design.Design`: the one block
+    ``K`` (named StateSpace, inputs ``acc_L, acc_C, acc_R`` in m/s^2, outputs
+    ``u_L, u_R`` in N [``V_1..V_3`` in V]; u = K y, no sign flip) and its
+    info: ``plant`` (the generalized plant P it was designed on), ``vehicle``
+    (the design vehicle, also the evaluation model), ``weights`` (the
+    :class:`Weights`), ``method`` (``"h2"``, ``"hinf"`` central from the
+    Riccati solutions, or ``"hinf_lmi"``), ``gamma`` (the H-infinity level
+    the controller guarantees; nan for H2), ``gamma_opt`` (the optimal level;
+    nan for H2), ``X``, ``Y`` (H2 Riccati solutions; None for H-infinity)."""
+    return Design(K.name, (K,), info=dict(plant=P, vehicle=G, weights=weights, method=method,
+                                          gamma=gamma, gamma_opt=gamma_opt, X=X, Y=Y))
 
 
 def _named_controller(Ak, Bk, Ck, Dk, u, name):
@@ -1211,7 +1198,7 @@ def h2_design(p: VehicleParams, weights: Weights, piezo_inputs: bool,
     u = _inputs(piezo_inputs)
     Ak, Bk, Ck, Dk, X, Y = h2_synthesis(P, 3, len(u))
     K = _named_controller(Ak, Bk, Ck, Dk, u, name or ("K_H2" + ("_piezo" if piezo_inputs else "")))
-    return Design(K, P, G, weights, "h2", X=X, Y=Y)
+    return _design(K, P, G, weights, "h2", X=X, Y=Y)
 
 
 def hinf_design(p: VehicleParams, weights: Weights, piezo_inputs: bool,
@@ -1225,7 +1212,7 @@ def hinf_design(p: VehicleParams, weights: Weights, piezo_inputs: bool,
     u = _inputs(piezo_inputs)
     K, gamma, gamma_opt = hinf_synthesis(P, 3, len(u), margin)
     Kn = _named_controller(K.A, K.B, K.C, K.D, u, name or ("C_2" if piezo_inputs else "C_1"))
-    return Design(Kn, P, G, weights, "hinf", gamma=gamma, gamma_opt=gamma_opt)
+    return _design(Kn, P, G, weights, "hinf", gamma=gamma, gamma_opt=gamma_opt)
 
 
 def lqg_equivalent(p: VehicleParams, weights: Weights, piezo_inputs: bool,
@@ -1275,7 +1262,7 @@ def centralized_loop(G: control.StateSpace, controller: control.StateSpace,
     bad += [s for s in controller.output_labels if s not in G.input_labels]
     if bad:
         raise KeyError(f"controller signals {bad} do not match the vehicle")
-    return close(G, ControllerDesign(controller.name, (controller,)),
+    return close(G, Design(controller.name, (controller,)),
                  outputs=OUTPUTS + list(controller.output_labels),
                  name=name or f"G+{controller.name}")
 
@@ -1302,7 +1289,7 @@ def hinf_lmi_design(p: VehicleParams, weights: Weights, piezo_inputs: bool,
     Kn = _named_controller(K.A, K.B, K.C, K.D, u,
                            name or ("C_2" if piezo_inputs else "C_1") + " (LMI)")
     g_opt = level / margin if gamma is None else float("nan")
-    return Design(Kn, P, G, weights, "hinf_lmi", gamma=level, gamma_opt=g_opt)
+    return _design(Kn, P, G, weights, "hinf_lmi", gamma=level, gamma_opt=g_opt)
 
 
 def design_rms(p: VehicleParams, design: Design) -> dict:
@@ -1321,7 +1308,7 @@ def performance_loop(design: Design) -> control.StateSpace:
     ctrl = control.ss(K.A, K.B, K.C, K.D, inputs=MEASUREMENTS, outputs=K.output_labels,
                       states=K.state_labels, name="K")
     z = [s for s in P.output_labels if s.startswith("z_")]
-    return close(P, ControllerDesign("K", (ctrl,)), inputs=DISTURBANCE_INPUTS + NOISE_INPUTS,
+    return close(P, Design("K", (ctrl,)), inputs=DISTURBANCE_INPUTS + NOISE_INPUTS,
                  outputs=z, name="Fl(P,K)")
 
 

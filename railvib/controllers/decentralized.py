@@ -19,7 +19,9 @@ The two sub-controllers are designed independently (section 7.2, Fig 7.1):
 
 They are then closed together around the full flexible vehicle G (rigid
 modes, two bending modes, the configuration's piezo elements) with
-:func:`control.interconnect`, ideal actuators as in chapter 7. Every
+:func:`railvib.controllers.design.close`, ideal actuators as in chapter 7.
+:func:`suspension_design` and :func:`decentralized_design` return them as a
+:class:`~railvib.controllers.design.Design`. Every
 closed loop has inputs ``w_front, w_rear`` (m/s) and outputs ``acc_L,
 acc_C, acc_R`` (m/s^2), ``defl_L, defl_R`` (m), ``u_L, u_R`` (N, when K_2
 is closed) and ``V_1..V_m`` (V, when K_1 is closed).
@@ -42,7 +44,8 @@ from ..params import VehicleParams
 from .skyhook import skyhook
 from .design import Design, close
 
-__all__ = ["K2_KINDS", "SKYHOOK_GAINS", "suspension_controller", "decentralized_loop",
+__all__ = ["K2_KINDS", "SKYHOOK_GAINS", "suspension_controller", "suspension_design",
+           "decentralized_design", "decentralized_loop",
            "decentralized_rms", "improvements", "pulse_response"]
 
 #: K_2 variants of chapter 7 -> controller name.
@@ -65,6 +68,35 @@ def suspension_controller(p: VehicleParams, kind: str) -> control.StateSpace:
     if kind == "sky":
         return skyhook(p, *SKYHOOK_GAINS, name="K_sky")
     return lqg(p, Q1_DEFAULT, Q2_DEFAULT, flexible=(kind == "LQG"), name=K2_KINDS[kind])
+
+
+def suspension_design(p: VehicleParams, kind: str) -> Design:
+    """K_2 of :func:`suspension_controller` as a :class:`Design` named
+    ``K_sky``, ``K_rLQG`` or ``K_LQG``; its info holds the ``kind`` and the
+    gains (``c_b`` N s/m and ``c_1`` for the skyhook, ``q_1``, ``q_2`` for
+    LQG)."""
+    K = suspension_controller(p, kind)
+    gains = (dict(zip(("c_b", "c_1"), SKYHOOK_GAINS)) if kind == "sky"
+             else {"q_1": Q1_DEFAULT, "q_2": Q2_DEFAULT})
+    return Design(K.name, (K,), info={"kind": kind, **gains})
+
+
+def decentralized_design(p: VehicleParams, config: Configuration, q_y,
+                         piezo: PiezoParams, kind: str | None = None,
+                         name: str | None = None) -> Design:
+    """K_1 (:func:`railvib.controllers.structural_damping.structural_damping`,
+    piezo sensors -> voltages) with, when ``kind`` is given, the K_2 of
+    :func:`suspension_design` (accelerations -> forces), designed
+    independently (Fig 7.1): one :class:`Design` named ``K_1`` or
+    ``K_1+<K_2 name>`` with the blocks (K_1[, K_2])."""
+    k1 = sd.structural_damping(p, config, q_y, piezo)
+    blocks = (k1,)
+    info = {"configuration": config.number, "q_y": q_y}
+    if kind is not None:
+        k2 = suspension_design(p, kind)
+        blocks += k2.blocks
+        info.update(k2.info)
+    return Design(name or "+".join(b.name for b in blocks), blocks, info=info)
 
 
 def decentralized_loop(p: VehicleParams, config: Configuration | None, k2: str | None,

@@ -47,7 +47,6 @@ discretised by zero-order hold at that sample time, giving a discrete loop;
 from __future__ import annotations
 
 import math
-import types
 from dataclasses import dataclass, field, replace
 from typing import Callable, Mapping
 
@@ -67,8 +66,20 @@ ACTUATORS = ("ideal", "lag", "hydraulic")
 RATE_OUTPUTS = ["defl_rate_L", "defl_rate_R"]
 
 
+class _Info(dict):
+    """A read-only dict (picklable, unlike ``types.MappingProxyType``)."""
+
+    def _refuse(self, *args, **kwargs):
+        raise TypeError("a Design's info is read-only; make a new Design")
+
+    __setitem__ = __delitem__ = update = pop = popitem = clear = setdefault = _refuse
+
+    def __reduce__(self):
+        return (_Info, (dict(self),))
+
+
 def _frozen_info(info) -> Mapping:
-    return types.MappingProxyType(dict(info or {}))
+    return _Info(info or {})
 
 
 @dataclass(frozen=True, eq=False)
@@ -97,7 +108,8 @@ class Design:
         (if any) remains its linearisation for the linear studies.
     info : mapping
         How the design was obtained (weights, levels, solver status); shown,
-        never used to close the loop.
+        never used to close the loop. Each entry is also an attribute
+        (``design.gamma`` for ``info["gamma"]``).
 
     Examples
     --------
@@ -147,6 +159,23 @@ class Design:
         if len(set(driven)) != len(driven):
             raise ValueError(f"design {self.name!r}: two blocks drive the same input: "
                              f"{list(driven)}")
+
+    def __getattr__(self, name):
+        # only called when normal lookup fails: the info entries as attributes
+        if name.startswith("_") or name == "info":
+            raise AttributeError(name)
+        info = self.__dict__.get("info", {})
+        if name in info:
+            return info[name]
+        raise AttributeError(f"design {self.__dict__.get('name')!r} has no attribute or "
+                             f"info entry {name!r}")
+
+    @property
+    def controller(self) -> control.StateSpace:
+        """The design's one controller block (ValueError if it has several or none)."""
+        if len(self.blocks) != 1:
+            raise ValueError(f"design {self.name!r} has {len(self.blocks)} blocks, not one")
+        return self.blocks[0]
 
     @property
     def reads(self) -> tuple:

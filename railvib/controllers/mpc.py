@@ -157,7 +157,7 @@ import control
 from .. import assess
 from ..assess import to_display
 from .centralized import design_vehicle, PIEZO_INPUTS
-from .design import close, state_feedback
+from .design import Design, close, state_feedback
 from ..model import CONTROL_INPUTS, TRACK_INPUTS
 from ..params import VehicleParams
 from ..actuators.piezo import PiezoParams
@@ -168,7 +168,7 @@ __all__ = ["MPC_OUTPUTS", "TS", "GAMMA2", "R1", "R2", "Q1", "Q2", "LMIError",
            "discrete_model", "weighted_plant", "central_gain", "gamma_min",
            "MixedLMI", "mixed_lmi", "MPCStep", "delayed_covariance", "sampled_rms",
            "sampled_loop", "simulate_fixed", "rms_time", "simulate_mpc", "MPCRun", "fixed_gain",
-           "representative_state"]
+           "representative_state", "fixed_gain_design"]
 
 #: Output order of (8.40).
 MPC_OUTPUTS = ["acc_C", "acc_L", "acc_R", "defl_L", "defl_R"]
@@ -772,6 +772,21 @@ def simulate_mpc(lmi: MixedLMI, p: VehicleParams, duration: float, seed: int = 0
 # ---------------------------------------------------------------------------
 # The fixed-gain reading
 # ---------------------------------------------------------------------------
+
+def fixed_gain_design(sysd, gamma2: float = GAMMA2, name: str = "MPC") -> Design:
+    """The fixed-gain MPC of Table 8.4 as a sampled :class:`Design`.
+
+    One LMI solve (:class:`MixedLMI` and :func:`fixed_gain`) on the sampled
+    model ``sysd`` (:func:`discrete_model`); the design is ``u = F x``
+    sampled at ``sysd.dt`` on the inputs ``u_L, u_R[, V_1..V_3]``. Its info
+    holds ``gamma2`` and the ``lmi`` (for its bounds and verifications).
+    :meth:`Design.continuous` applies the gain without sampling.
+    """
+    lmi = MixedLMI(sysd, gamma2)
+    F = fixed_gain(lmi).F
+    return state_feedback(name, np.asarray(F, float), list(sysd.input_labels)[:-2],
+                          sample_time=float(sysd.dt), gamma2=gamma2, lmi=lmi)
+
 
 def representative_state(sysd) -> np.ndarray:
     """The state one sample after a unit front-wheel velocity from rest,

@@ -77,7 +77,6 @@ All quantities SI; voltages in V; closed loops built with
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from scipy import optimize
@@ -90,9 +89,10 @@ from ..model import vehicle, OUTPUTS, TRACK_INPUTS, CONTROL_INPUTS
 from ..params import VehicleParams
 from ..actuators.piezo import PiezoParams, resolve
 from ..actuators.placement import Configuration
+from .design import Design, close
 
 __all__ = [
-    "K1Design", "W_DISTURBANCE", "SENSOR_NOISE_INTENSITY", "R_0", "REGULATORS",
+    "W_DISTURBANCE", "SENSOR_NOISE_INTENSITY", "R_0", "REGULATORS",
     "VOLTAGE_LIMIT", "design_model", "structural_damping_design",
     "structural_damping", "close_k1", "flexible_modes", "fit_weight", "voltage_rms",
     "renamed_states", "actuator_inputs", "sensor_outputs", "plant",
@@ -171,42 +171,6 @@ def design_model(p: VehicleParams, config: Configuration, piezo: PiezoParams
                       states=list(g1.state_labels), name="G_1")
 
 
-@dataclass(frozen=True)
-class K1Design:
-    """Everything a K_1 design produced (SI; n design states, m actuators, k sensors).
-
-    * ``controller``: named StateSpace, inputs ``s_1..s_k`` (V), outputs
-      ``V_1..V_m`` (V), states ``xhat_q1_rate, ...``;
-    * ``K_r``: (m, n) regulator gain, V = -K_r x_f; ``X``: (n, n) regulator
-      Riccati solution;
-    * ``K_f``: (n, k) Kalman gain; ``P_f``: (n, n) filter Riccati solution;
-    * ``Q``, ``R``, ``N``: regulator weights actually used (n x n, m x m,
-      n x m);
-    * ``Q_y``: weight on the regulated accelerations, (s^2/m)^2; ``q_y``: the
-      corresponding q_y values (m/s^2);
-    * ``W``, ``V``: noise intensities (2 x 2, k x k); ``model``:
-      :func:`design_model`;
-    * ``config``, ``regulator``, ``piezo``: what it was designed for.
-    """
-
-    controller: control.StateSpace
-    K_r: np.ndarray
-    X: np.ndarray
-    K_f: np.ndarray
-    P_f: np.ndarray
-    Q: np.ndarray
-    R: np.ndarray
-    N: np.ndarray
-    Q_y: np.ndarray
-    q_y: tuple
-    W: np.ndarray
-    V: np.ndarray
-    model: control.StateSpace
-    config: int
-    regulator: str
-    piezo: PiezoParams
-
-
 def _q_y_tuple(config, q_y):
     if q_y is None:
         raise TypeError("q_y is required: the thesis does not print the K_1 weights "
@@ -243,7 +207,7 @@ def _kalman(A, Bd, Cv, W, V):
 def structural_damping_design(p: VehicleParams, config: Configuration, q_y,
                               piezo: PiezoParams,
                               regulator: str = "state_only", W=None, V=None,
-                              name: str = "K_1") -> K1Design:
+                              name: str = "K_1") -> Design:
     """Design the structural damping controller K_1 of section 7.3.1.
 
     Parameters
@@ -265,7 +229,20 @@ def structural_damping_design(p: VehicleParams, config: Configuration, q_y,
     W, V : ndarray, optional
         Noise intensities; default (7.21) and (7.24)-(7.25).
     name : str
-        Name of the controller system.
+        Name of the controller system and of the design.
+
+    Returns
+    -------
+    Design
+        One block, the controller: inputs ``s_1..s_k`` (V), outputs
+        ``V_1..V_m`` (V), states ``xhat_q1_rate, ...``. Its info (also
+        attributes, SI; n design states): ``K_r`` (m, n) regulator gain, V =
+        -K_r x_f, and ``X`` (n, n) its Riccati solution; ``K_f`` (n, k) Kalman
+        gain and ``P_f`` (n, n) its Riccati solution; ``Q``, ``R``, ``N`` the
+        regulator weights used; ``Q_y`` the weight on the regulated
+        accelerations, (s^2/m)^2, and ``q_y`` the q_y values (m/s^2); ``W``,
+        ``V`` the noise intensities (2 x 2, k x k); ``model``
+        (:func:`design_model`); ``config``, ``regulator``, ``piezo``.
     """
     if not isinstance(p, VehicleParams):
         raise TypeError("p must be a railvib.params.VehicleParams")
@@ -303,8 +280,9 @@ def structural_damping_design(p: VehicleParams, config: Configuration, q_y,
     Ak = A - K_f @ Cv - Bu @ K_r
     ctrl = control.ss(Ak, K_f, -K_r, np.zeros((m, k)), inputs=sens, outputs=volts,
                       states=[f"xhat_{s}" for s in g1.state_labels], name=name)
-    return K1Design(ctrl, K_r, X, K_f, P_f, Q, R, N, Qy, q, W, V, g1, config,
-                    regulator, piezo)
+    return Design(name, (ctrl,), info=dict(
+        K_r=K_r, X=X, K_f=K_f, P_f=P_f, Q=Q, R=R, N=N, Q_y=Qy, q_y=q, W=W, V=V, model=g1,
+        config=config, regulator=regulator, piezo=piezo))
 
 
 def structural_damping(p: VehicleParams, config: Configuration, q_y,
@@ -373,7 +351,6 @@ def close_k1(p: VehicleParams, config: Configuration, controller: control.StateS
     if sorted(K.output_labels) != sorted(volts) or sorted(K.input_labels) != sorted(sens):
         raise ValueError(f"controller must map {sens} to {volts}, got "
                          f"{list(K.input_labels)} -> {list(K.output_labels)}")
-    from .design import Design, close
     return close(G, Design(K.name, (K,)), outputs=OUTPUTS + volts + sens, name=name)
 
 

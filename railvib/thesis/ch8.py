@@ -113,7 +113,7 @@ for _key, (_table, _err, _rows) in _TABLES.items():
 
 def design(p: VehicleParams, cal, table: str, with_piezo: bool):
     """The centralized design behind Table 8.1, 8.2 or 8.3 (a
-    :class:`railvib.controllers.centralized.Design`)."""
+    :class:`railvib.controllers.design.Design`)."""
     pz, cfg = cal.piezo(), cal.configuration(3)
     if table == "8.1":
         return centralized.h2_design(p, centralized.constant_weights(p), with_piezo, pz, cfg)
@@ -265,7 +265,7 @@ def _hinf(p: VehicleParams, cal, with_piezo: bool, margin: float, route: str, we
 
 def hinf_route_design(p: VehicleParams, cal, with_piezo: bool, margin: float = 1.01,
                       route: str = "central", weights: str = "caption (Fig. 8.17)"):
-    """The :class:`~railvib.controllers.centralized.Design` behind
+    """The :class:`~railvib.controllers.design.Design` behind
     :func:`hinf_rms` (same arguments; cached)."""
     return _hinf(p, cal, bool(with_piezo), float(margin), route, weights)
 
