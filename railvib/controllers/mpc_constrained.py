@@ -1,16 +1,18 @@
 r"""Constrained mixed H2/H-infinity MPC, on line and off line (beyond thesis 8.5).
 
 The thesis states input and state constraints for its MPC, (8.44)-(8.45),
-and LMIs for them, (8.51)-(8.52), but prints no bounds and no results with
-them. This module adds them to the LMI of :class:`~railvib.controllers.mpc.MixedLMI`
+and LMIs for them, (8.51)-(8.52), but gives no H_j, E_j and no results
+with them. This module adds them to the LMI of :class:`~railvib.controllers.mpc.MixedLMI`
 and makes the constrained law real time by the off-line formulation of
-Wan & Kothare (2003).
+Wan & Kothare (2003). The condensed-QP law is in
+:mod:`railvib.controllers.mpc_qp`, the side-by-side comparison on seeded
+records in :mod:`railvib.controllers.mpc_compare`.
 
 Contents
 --------
 * :func:`constraint_bounds`: the bounds (a :class:`Bounds`): 4 kN per
-  hydraulic actuator (the design limit of thesis section 6.2), 1000 V per
-  piezo actuator (the range of section 7), and a *chosen* suspension
+  hydraulic actuator (the limit section 6.2.2 states), 1000 V per piezo
+  actuator (the range of section 7), and the per-sample suspension
   deflection bound :data:`DEFLECTION_MAX` (see below).
 * :class:`ConstrainedLMI`: (8.49)-(8.50) plus the Kothare, Balakrishnan &
   Morari (1996) constraint LMIs, compiled once as a DPP problem (x0 is a
@@ -18,15 +20,26 @@ Contents
   returns a :class:`ConstrainedStep` that reports which constraint blocks are
   active (their usage, 1 = active); :meth:`~ConstrainedLMI.verify` checks a
   solution by eigenvalues, independently of the solver.
+* :class:`OnlineLMILaw`: the thesis's receding-horizon law with the
+  constrained LMI, re-solved every ``every`` samples; between solves the
+  held gain's input is clipped to the bounds (and counted).
 * :func:`offline_ellipsoids`: the nested invariant ellipsoids of Wan &
-  Kothare (2003), giving an :class:`OfflineMPC` whose :meth:`~OfflineMPC.step`
-  costs 10-30 microseconds; :func:`default_direction` picks the direction.
+  Kothare (2003), giving an :class:`OfflineMPC` (a look-up, one stacked
+  matrix-vector product per step); :func:`default_direction` picks the
+  direction.
+* :class:`ClippedLaw`: the unconstrained gain with its input clipped, the
+  baseline.
 * :func:`active_table` (on-line steps) and :meth:`OfflineMPC.report` (a state
   sequence): per step, which constraint blocks are active and how much of
   each bound the applied input uses.
-* :func:`simulate_constrained`, :func:`compare_on_track`: closed loops on the
-  seeded random track (:func:`railvib.track.random_track`) for the off-line
-  law, the on-line law and the clipped unconstrained law.
+* :func:`simulate_constrained`: a closed loop on the seeded random track
+  (:func:`railvib.track.random_track`) keeping the states, for the tests
+  and the reports above.
+
+Every law is a small object with ``name``, ``sample_time`` (s),
+``__call__(x) -> u`` (N for the two forces, V for the voltages) and
+``demand`` (the input it asked for at the last call, before any clipping),
+so that saturation is measured on the records, not assumed.
 
 Constraints (8.44)-(8.45) as LMIs
 ---------------------------------
@@ -62,19 +75,18 @@ hard bound would make the LMI infeasible whenever the track has already
 pushed the state beyond it.
 
 Relaxed H-infinity level. The passive vehicle's H-infinity norm w -> z
-(~122 with the thesis weights) exceeds the printed gamma (gamma^2 = 1000,
-gamma ~ 31.6), so every admissible gain has a minimal size and for a large
-enough state no ellipsoid through it keeps ``|F x| <= u_bar``: with gamma
-fixed the constrained problem is infeasible on a rough track for most of the
-time. Section 8.5.4 says so ("when stricter constraints on control inputs are
-imposed ..., gamma^2 may need to be increased too if LMI becomes
-infeasible"). With ``relax_gamma=True`` (default) the (2,2) block
-``-alpha^2 gamma^2 I`` of (8.50) becomes ``-h gamma^2 I`` with a variable
-``h >= alpha^2`` (so ``gamma_eff^2 = gamma^2 h / alpha^2 >= gamma^2``) and the
-objective ``alpha^2 + rho_gamma (h - alpha^2)``: an exact penalty, so h =
-alpha^2 (the thesis's problem) whenever that is feasible and not too costly,
-and the least increase of gamma^2 otherwise. The disturbance term of (8.49)
-keeps the printed gamma.
+exceeds the printed gamma (gamma^2 = 1000), so every admissible gain has a
+minimal size and for a large enough state no ellipsoid through it keeps
+``|F x| <= u_bar``: with gamma fixed the constrained problem is infeasible
+on a rough track for most of the time. Section 8.5.4 says so ("when
+stricter constraints on control inputs are imposed ..., gamma^2 may need to
+be increased too if LMI becomes infeasible"). With ``relax_gamma=True``
+(default) the (2,2) block ``-alpha^2 gamma^2 I`` of (8.50) becomes ``-h
+gamma^2 I`` with a variable ``h >= alpha^2`` (so ``gamma_eff^2 = gamma^2 h /
+alpha^2 >= gamma^2``) and the objective ``alpha^2 + rho_gamma (h -
+alpha^2)``: an exact penalty, so h = alpha^2 (the thesis's problem)
+whenever that is feasible and not too costly, and the least increase of
+gamma^2 otherwise. The disturbance term of (8.49) keeps the printed gamma.
 
 Non-homogeneity. Without bounds the gain depends only on the direction of x0
 (:mod:`railvib.controllers.mpc`); the bounds are not homogeneous in the
@@ -93,15 +105,25 @@ module doc); the bounds transform to
 
 (c the normalisation, s_j the input scaling), which are Parameters as x0 is.
 
-Deflection bound (a choice)
----------------------------
-The thesis prints no working space. :data:`DEFLECTION_MAX` = 40 mm is *our
-choice*: a typical vertical working space of a secondary (air-spring)
-suspension of a passenger coach before its bump stops is a few centimetres,
-and 40 mm is well over twice the RMS deflection (~17 mm) of the clipped
-unconstrained loop on the 4x-rough track and about its peak there, and well
-above the peaks on the thesis's track (~30 mm), so the bound matters on the
-rough track only.
+Deflection bound (read from section 6.2.2)
+------------------------------------------
+Section 6.2.2 states the physical constraints the weights were tuned to:
+"deflection <= 12 mm, control force <= 4 kN", and sets the deflection weight
+to the inverse square of that "expected value" (q_2 = 1/0.012^2 of Table
+6.3). Its tables meet both numbers as *RMS* values (the RMS deflections and
+forces of Tables 6.3 and 8.4 lie below 12 mm and 4 kN, while the peaks of a
+Gaussian signal are about three times its RMS), and on the thesis's track
+the passive vehicle's RMS deflection is already close to 12 mm: read as a
+per-sample bound, 12 mm is crossed by every law, passive or active, on the
+thesis's own track, the QP law that minimises the predicted excess
+included (``benchmarks/bench_mpc.py`` counts it). So the
+12 mm is read as the RMS limit (:data:`DEFLECTION_RMS_LIMIT`) and the
+per-sample working space is three times it,
+:data:`DEFLECTION_MAX` = 36 mm (:data:`DEFLECTION_PEAK_FACTOR` = 3, our
+choice: a Gaussian deflection at the RMS limit passes it in 0.27 % of the
+samples). The 4 kN force limit is applied per sample as the brief of this
+study fixes it, which the thesis's RMS forces already come close to; so the
+unconstrained law saturates often even on the thesis's track.
 
 Off-line formulation (Wan & Kothare 2003)
 -----------------------------------------
@@ -120,34 +142,29 @@ convexity: :math:`F_j Q F_j^T \le \bar u_j^2` is the LMI
 :math:`[[\bar u_j^2, F_j], [F_j^T, Q^{-1}]] \ge 0`, jointly linear in
 :math:`(F, Q^{-1})`. Invariance needs Wan & Kothare's extra condition that
 E_i be invariant under F_{i+1}; it is checked off line per pair
-(:attr:`OfflineMPC.pair_ok`) and the law interpolates only where it holds.
-(On the thesis model it fails for every pair tried: the inner gains are the
-more aggressive ones and do not keep the larger ellipsoids, so the law is
-the plain look-up.) Outside E_1 (no guarantee is possible there) the law
-applies ``F_1 x / sqrt(x' Q_1^-1 x)``, the input of E_1 at the state's radial
-projection onto it, so the input bounds still hold; the number of such
-samples is reported.
+(:attr:`OfflineMPC.pair_ok`) and the law interpolates only where it holds,
+unless ``interpolate="always"`` (every pair: the input bounds still hold by
+convexity, invariance is then not guaranteed). On the thesis model the
+condition fails for the pairs tried (chapter 8 shows the table): the inner
+gains are the more aggressive ones and do not keep the larger ellipsoids.
+Outside E_1 (no guarantee is possible there) the law applies ``F_1 x /
+sqrt(x' Q_1^-1 x)``, the input of E_1 at the state's radial projection onto
+it: a form of clipping, counted in the records (``demand`` is then
+``F_1 x``).
 
-Findings
---------
-Chapter 8 of the book runs :func:`compare_on_track` on a track four times as
-rough as the thesis's and shows the result (computed there, not quoted
-here): guaranteed bounds cost ride quality against clipping the
-unconstrained gain, because a gain must respect the bounds on the whole
-ellipsoid through the state, and the off-line law's ellipsoids, shaped for
-states along :func:`default_direction`, are larger than the optimal one
-through the track's states. Keeping gamma^2 fixed (``relax_gamma=False``)
-and projecting the states outside E_1 radially is an alternative.
-
-Real time (``benchmarks/bench_mpc.py``)
+Why guaranteed bounds cost ride quality
 ---------------------------------------
-One on-line solve of the constrained LMI takes 2-4 s of CPU (19-42 Clarabel
-iterations, one thread; the unconstrained :class:`~railvib.controllers.mpc.MixedLMI`
-about 1 s), far from the 1 ms sample. The off-line look-up
-(:meth:`OfflineMPC.step`: one 84x14 matrix-vector product for 6
-ellipsoids, a search, one 5x14 product) takes 0.01-0.03 ms, a speed-up of
-~1e5; on the 20 compared states of the 4x-rough run neither law exceeds an
-input bound. Building 6 ellipsoids takes 6 solves (~20 s).
+A gain of this family must respect the bounds on the whole ellipsoid
+through the state, and the off-line law's ellipsoids, shaped for states
+along one direction, are larger than the optimal one through the track's
+states; clipping the unconstrained gain, in contrast, saturates only where
+the demand is large. Chapter 8 measures both on the same records, beside
+the QP law of :mod:`railvib.controllers.mpc_qp`, which constrains the
+predicted trajectory instead of a whole ellipsoid.
+
+Real time. One on-line solve of the constrained LMI (Clarabel, one thread)
+is orders of magnitude longer than the 1 ms sample; the off-line look-up
+and the QP law are not. ``benchmarks/bench_mpc.py`` times them in one run.
 
 Units: SI (N, V, m, m/s, m/s^2, s); tables in display units (%g, mm, kN, V).
 
@@ -168,23 +185,27 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..assess import to_display
 from ..params import VehicleParams
 from ..track import random_track
 from .mpc import (MPC_OUTPUTS, GAMMA2, LMIError, MixedLMI, MPCStep, delayed_covariance,
                   _SOLVER_OPTS)
 
-__all__ = ["FORCE_MAX", "VOLTAGE_MAX", "DEFLECTION_MAX", "Bounds", "constraint_bounds",
-           "ConstrainedStep", "ConstrainedLMI", "OfflineMPC", "offline_ellipsoids",
-           "default_direction", "ClippedLaw", "TrackRun", "simulate_constrained",
-           "compare_on_track", "active_table", "violations", "central_gain_of"]
+__all__ = ["FORCE_MAX", "VOLTAGE_MAX", "DEFLECTION_RMS_LIMIT", "DEFLECTION_PEAK_FACTOR",
+           "DEFLECTION_MAX", "Bounds", "constraint_bounds",
+           "ConstrainedStep", "ConstrainedLMI", "OnlineLMILaw", "OfflineMPC",
+           "offline_ellipsoids", "default_direction", "ClippedLaw", "TrackRun",
+           "simulate_constrained", "active_table", "violations", "central_gain_of"]
 
-#: Bound on each hydraulic actuator force, N (design limit of thesis section 6.2).
+#: Bound on each hydraulic actuator force, N (the limit section 6.2.2 states).
 FORCE_MAX = 4e3
 #: Bound on each piezo actuator voltage, V (the required range, thesis section 7).
 VOLTAGE_MAX = 1e3
-#: Bound on each suspension deflection (m); a choice (module doc), not printed.
-DEFLECTION_MAX = 0.04
+#: The deflection limit section 6.2.2 states, read as an RMS limit (m; module doc).
+DEFLECTION_RMS_LIMIT = 0.012
+#: Per-sample working space as a multiple of the RMS limit (a choice; module doc).
+DEFLECTION_PEAK_FACTOR = 3.0
+#: Bound on each suspension deflection at every sample (m): 3 x 12 mm (module doc).
+DEFLECTION_MAX = DEFLECTION_PEAK_FACTOR * DEFLECTION_RMS_LIMIT
 
 #: Tolerance on a bound in the independent checks (relative, solver tolerance ~1e-7).
 _BOUND_RTOL = 1e-5
@@ -229,7 +250,8 @@ def constraint_bounds(lmi: MixedLMI, force: float = FORCE_MAX, voltage: float = 
         Bound on each piezo voltage V_j (V), default 1000 V.
     deflection : float or None
         Bound on each suspension deflection defl_L, defl_R (m), default
-        :data:`DEFLECTION_MAX` (a choice, module doc); None for no state bound.
+        :data:`DEFLECTION_MAX` (read from section 6.2.2, module doc); None for
+        no state bound.
 
     Returns
     -------
@@ -616,12 +638,10 @@ def default_direction(lmi: MixedLMI, p: VehicleParams, states=None) -> np.ndarra
 
     Notes
     -----
-    The two differ much on the 4x-rough track (``|cos|`` ~0.1 in the P_inf
-    metric between the stationary direction and that of the clipped loop's
-    states), and the off-line law built along the clipped loop's direction
-    is the better one there (over 5 s, RMS accelerations 1.9 / 1.4 / 1.4
-    times those of the clipped law, against 2.2 / 1.6 / 1.6 along the
-    stationary direction; 5 and 8 ellipsoids).
+    The two can differ much on a rough track, where the clipped loop's
+    states are far from the stationary covariance of the unconstrained
+    loop; an off-line law is only as good as the direction its ellipsoids
+    are built along (chapter 8 builds them along the clipped loop's states).
     """
     if states is None:
         S = delayed_covariance(lmi.A + lmi.B2 @ lmi.F_inf, lmi.B1, p, lmi.Ts)
@@ -652,17 +672,27 @@ class OfflineMPC:
         Booleans, shape ``(N - 1,)``.
         Pairs (i, i+1) between which interpolation keeps the bounds and
         invariance (module doc).
-    interpolate : bool
-        Interpolate between neighbours (default True).
+    interpolate : bool or "always"
+        Interpolate between neighbours where :attr:`pair_ok` (True, default),
+        never (False), or between every pair (``"always"``, module doc).
+    name, sample_time, demand
+        The law interface (module doc).
     skipped : list
         ``(scale, reason)`` of the points :func:`offline_ellipsoids` skipped.
     """
 
-    def __init__(self, steps: list, clmi: ConstrainedLMI, interpolate: bool = True):
+    def __init__(self, steps: list, clmi: ConstrainedLMI, interpolate=True,
+                 name: str | None = None):
         if len(steps) < 1:
             raise ValueError("need at least one ellipsoid")
-        self.steps, self.interpolate = list(steps), bool(interpolate)
+        if interpolate not in (True, False, "always"):
+            raise ValueError("interpolate must be True, False or 'always'")
+        self.steps, self.interpolate = list(steps), interpolate
         self.skipped = []
+        self.sample_time = clmi.Ts
+        self.name = name or (f"off-line ellipsoids ({len(steps)}"
+                             + (", interpolated always)" if interpolate == "always" else ")"))
+        self.demand = np.zeros(clmi.nu)
         self.bounds = clmi.bounds
         n = clmi.n
         self.F = np.array([s.F for s in steps])
@@ -678,7 +708,28 @@ class OfflineMPC:
         # E_i is invariant under F_i+1 (the bounds need no check, module doc)
         self.pair_ok = np.array([clmi.decrease(steps[i + 1].F, steps[i].Q) < 0
                                  for i in range(len(steps) - 1)], bool)
-        self._Fflat = self.F
+        self._use_pair = (np.ones(len(steps) - 1, bool) if interpolate == "always"
+                          else self.pair_ok.copy())
+
+    def with_interpolation(self, interpolate) -> "OfflineMPC":
+        """The same ellipsoids and gains with another interpolation rule
+        (True: where :attr:`pair_ok`; False: plain look-up; ``"always"``:
+        between every pair, bounds by convexity, no invariance guarantee)."""
+        import copy
+        if interpolate not in (True, False, "always"):
+            raise ValueError("interpolate must be True, False or 'always'")
+        law = copy.copy(self)
+        law.interpolate = interpolate
+        law._use_pair = (np.ones(self._N - 1, bool) if interpolate == "always"
+                         else self.pair_ok.copy())
+        law.name = (f"off-line ellipsoids ({self._N}"
+                    + (", interpolated always)" if interpolate == "always" else ")"))
+        law.demand = np.zeros_like(self.demand)
+        return law
+
+    def reset(self):
+        """Nothing to reset (the law has no memory); for the law interface."""
+        self.demand = np.zeros_like(self.demand)
 
     def __len__(self):
         return self._N
@@ -694,17 +745,22 @@ class OfflineMPC:
         return int(np.searchsorted(q, 1.0, side="right")) - 1
 
     def step(self, x) -> np.ndarray:
-        """Control input u(k) (N, V) at the state x (SI), a few microseconds."""
+        """Control input u(k) (N, V) at the state x (SI). Outside E_1 the
+        input is that of the radial projection (module doc); :attr:`demand`
+        is then the unprojected ``F_1 x``."""
         v = self._L @ x
         v = v.reshape(self._N, self._n)
         q = np.einsum("ij,ij->i", v, v)
         i = int(np.searchsorted(q, 1.0, side="right")) - 1
         if i < 0:                                  # outside E_1: radial projection
-            return self.F[0] @ x / math.sqrt(q[0])
-        if self.interpolate and i < self._N - 1 and self.pair_ok[i]:
+            self.demand = self.F[0] @ x
+            return self.demand / math.sqrt(q[0])
+        if self.interpolate and i < self._N - 1 and self._use_pair[i]:
             lam = (1.0 - q[i + 1]) / (q[i] - q[i + 1]) if q[i] != q[i + 1] else 1.0
-            return (lam * self.F[i] + (1.0 - lam) * self.F[i + 1]) @ x
-        return self.F[i] @ x
+            self.demand = (lam * self.F[i] + (1.0 - lam) * self.F[i + 1]) @ x
+        else:
+            self.demand = self.F[i] @ x
+        return self.demand
 
     __call__ = step
 
@@ -824,16 +880,106 @@ def offline_ellipsoids(clmi: ConstrainedLMI, direction, scales,
 
 class ClippedLaw:
     """The unconstrained law ``u = F x`` clipped to the input bounds
-    (saturation), for comparison."""
+    (saturation), the baseline.
 
-    def __init__(self, F: np.ndarray, bounds: Bounds):
+    Parameters
+    ----------
+    F : ndarray
+        Shape ``(n_u, n)``: the gain (e.g. :func:`central_gain_of`).
+    bounds : Bounds
+    name : str
+    sample_time : float
+        Seconds.
+    """
+
+    def __init__(self, F: np.ndarray, bounds: Bounds, name: str = "clipping the unconstrained law",
+                 sample_time: float = 1e-3):
         self.F, self.u_max = np.asarray(F, float), np.asarray(bounds.u_max, float)
+        self.name, self.sample_time = name, float(sample_time)
+        self.demand = np.zeros(self.F.shape[0])
+
+    def reset(self):
+        """Nothing to reset (the law has no memory)."""
+        self.demand = np.zeros_like(self.demand)
 
     def step(self, x) -> np.ndarray:
-        """Clipped input at the state x."""
-        return np.clip(self.F @ x, -self.u_max, self.u_max)
+        """Clipped input at the state x; :attr:`demand` is ``F x``."""
+        self.demand = self.F @ x
+        return np.clip(self.demand, -self.u_max, self.u_max)
 
     __call__ = step
+
+
+class OnlineLMILaw:
+    """The thesis's receding-horizon law with the constrained LMI.
+
+    At the first nonzero state and then every ``every`` samples the
+    constrained LMI is solved at the current state; in between, the gain of
+    the last solve is held and its input clipped to the bounds (the LMI
+    guarantees the bounds on its ellipsoid only while the state stays in
+    it). ``every=1`` is the per-sample law of the thesis.
+
+    Parameters
+    ----------
+    clmi : ConstrainedLMI
+    every : int
+        Re-solve period (samples), >= 1.
+    name : str, optional
+
+    Attributes
+    ----------
+    steps : list of ConstrainedStep
+        Every solve.
+    solve_seconds : list of float
+        Wall time of each solving call (s).
+    failures : int
+        Solves that raised :class:`~railvib.controllers.mpc.LMIError` (the
+        previous gain is then kept).
+    demand : ndarray
+        ``F x`` of the held gain at the last call (before clipping).
+    """
+
+    def __init__(self, clmi: ConstrainedLMI, every: int = 1, name: str | None = None):
+        if not isinstance(clmi, ConstrainedLMI):
+            raise ValueError("clmi must be a ConstrainedLMI")
+        if not (isinstance(every, (int, np.integer)) and every >= 1):
+            raise ValueError(f"every must be a positive integer, got {every!r}")
+        self.clmi, self.every = clmi, int(every)
+        self.sample_time = clmi.Ts
+        self.name = name or f"online LMI-MPC (solved every {self.every})"
+        self.u_max = np.asarray(clmi.bounds.u_max, float)
+        self.reset()
+
+    def reset(self):
+        """Forget the held gain, the solves and the counters."""
+        self.F, self._next, self._k = None, None, 0
+        self.steps, self.solve_seconds, self.failures = [], [], 0
+        self.demand = np.zeros(self.clmi.nu)
+
+    def __call__(self, x) -> np.ndarray:
+        """Input at the state x (N, V): the held gain's input, clipped."""
+        x = np.asarray(x, float)
+        k = self._k
+        self._k += 1
+        if self._next is None and np.any(x != 0):
+            self._next = k
+        if self._next is not None and k == self._next:
+            t0 = time.perf_counter()
+            try:
+                st = self.clmi.solve(x)
+                self.steps.append(st)
+                self.F = st.F
+            except LMIError:
+                self.failures += 1
+            self.solve_seconds.append(time.perf_counter() - t0)
+            self._next = k + self.every
+        if self.F is None:
+            self.demand = np.zeros(self.clmi.nu)
+            return self.demand
+        self.demand = self.F @ x
+        return np.clip(self.demand, -self.u_max, self.u_max)
+
+    step = __call__
 
 
 @dataclass
@@ -842,10 +988,8 @@ class TrackRun:
 
     t : sample times (s); signals : ``{name: array}`` outputs (8.40) and
     controls (SI); states : array (N, n) of x(k) (if kept); law : its name;
-    step_seconds : median time of one control evaluation (s; on line: of one
-    solve, the time of a step that solves); commanded :
-    samples where the law's unclipped demand exceeded a bound (ClippedLaw)
-    or, for the off-line law, the state was outside E_1; steps : on-line
+    demanded_over : samples where the law's demand exceeded an input bound
+    (before any clipping or projection); steps : on-line
     :class:`ConstrainedStep` list.
     """
 
@@ -853,40 +997,44 @@ class TrackRun:
     signals: dict
     states: np.ndarray | None
     law: str
-    step_seconds: float
-    commanded: int = 0
+    demanded_over: int = 0
     steps: list = field(default_factory=list)
 
 
 def simulate_constrained(law, lmi: MixedLMI, p: VehicleParams, duration: float,
-                         seed: int = 0, every: int = 1, keep_states: bool = True,
+                         seed: int = 0, keep_states: bool = True,
                          name: str | None = None) -> TrackRun:
     """Closed loop ``x(k+1) = A x + B_2 u(k) + B_1 w(k)`` on the seeded random
-    track from rest, with ``u(k) = law(x(k))``.
+    track from rest, with ``u(k) = law(x(k))``, keeping the states.
 
     Parameters
     ----------
-    law : OfflineMPC, ClippedLaw, ConstrainedLMI or callable
-        A ConstrainedLMI is solved on line at the first nonzero state and then
-        every ``every`` samples; in between its gain is held and the input
-        clipped to the bounds (counted in ``commanded``).
+    law : callable
+        A law object (module doc); its ``demand`` attribute, if any, is read
+        after every call. A :class:`ConstrainedLMI` is wrapped in an
+        :class:`OnlineLMILaw` solved every sample.
     lmi : MixedLMI
         The plant.
     p : VehicleParams
-        Track (e.g. ``dataclasses.replace(p, track_roughness=4 * p.track_roughness)``).
+        Track (e.g. ``dataclasses.replace(p, track_roughness=3 * p.track_roughness)``).
     duration : float
         Seconds.
-    seed, every, keep_states, name
-        Track seed, re-solve period (samples), keep x(k), label.
+    seed, keep_states, name
+        Track seed, keep x(k), label.
 
     Returns
     -------
     TrackRun
+
+    See Also
+    --------
+    railvib.controllers.mpc_compare.simulate_law : the same loop with
+    per-step timing, for the comparison tables.
     """
-    if not (isinstance(every, (int, np.integer)) and every >= 1):
-        raise ValueError(f"every must be a positive integer, got {every!r}")
     if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be positive, got {duration!r}")
+    if isinstance(law, ConstrainedLMI):
+        law = OnlineLMILaw(law, 1)
     pl = lmi.plant
     t, wf, wr, _ = random_track(p, duration, pl.Ts, seed)
     N, n, nu = t.size, pl.A.shape[0], pl.B2.shape[1]
@@ -894,124 +1042,35 @@ def simulate_constrained(law, lmi: MixedLMI, p: VehicleParams, duration: float,
     BW = np.vstack([wf, wr]).T @ pl.B1.T
     X = np.empty((N, n))
     U = np.empty((N, nu))
+    D = np.empty((N, nu))
     x = np.zeros(n)
-    online = isinstance(law, ConstrainedLMI)
-    steps, times, solve_times, commanded = [], [], [], 0
-    F, next_solve = None, None
-    u_max = law.bounds.u_max if online else None
+    if hasattr(law, "reset"):
+        law.reset()
     for k in range(N):
         X[k] = x
-        t0 = time.perf_counter()
-        if online:
-            if F is None and np.any(x != 0):
-                next_solve = k
-            if next_solve is not None and k == next_solve:
-                st = law.solve(x)
-                steps.append(st)
-                solve_times.append(time.perf_counter() - t0)
-                F, next_solve = st.F, k + every
-            if F is None:
-                u = np.zeros(nu)
-            else:
-                u0 = F @ x
-                u = np.clip(u0, -u_max, u_max)
-                commanded += bool(np.any(u != u0))
-        else:
-            u = law(x)
-        times.append(time.perf_counter() - t0)
+        u = np.asarray(law(x), float)
         U[k] = u
+        D[k] = getattr(law, "demand", u)
         x = A @ x + B2 @ u + BW[k]
-    if isinstance(law, ClippedLaw):
-        commanded = int(np.sum(np.any(np.abs(X @ law.F.T) > law.u_max, axis=1)))
-    elif isinstance(law, OfflineMPC):
-        commanded = int(sum(law.index(xk) < 0 for xk in X))
+    u_max = np.asarray(constraint_bounds(lmi).u_max)
+    over = int(np.sum(np.any(np.abs(D) > u_max * (1 + 1e-9), axis=1)))
     Yv = X @ pl.C.T + U @ pl.D1u.T
     sig = {nm: Yv[:, i] for i, nm in enumerate(MPC_OUTPUTS)}
     sig.update({nm: U[:, i] for i, nm in enumerate(pl.inputs)})
-    label = name or type(law).__name__
-    per_step = np.median(solve_times) if solve_times else np.median(times)
-    return TrackRun(t, sig, X if keep_states else None, label, float(per_step),
-                    int(commanded), steps)
+    label = name or getattr(law, "name", type(law).__name__)
+    return TrackRun(t, sig, X if keep_states else None, label, over,
+                    list(getattr(law, "steps", [])))
 
 
-def violations(run: TrackRun, bounds: Bounds, rtol: float = 1e-9) -> dict:
-    """Samples beyond each bound in a run: ``{name: count}`` (inputs, outputs)."""
+def violations(run, bounds: Bounds, rtol: float = 1e-9) -> dict:
+    """Samples beyond each bound in a run (a :class:`TrackRun` or any object
+    with ``signals``): ``{name: count}`` (inputs, outputs)."""
     out = {}
     for s, b in zip(bounds.inputs, bounds.u_max):
         out[s] = int(np.sum(np.abs(run.signals[s]) > b * (1 + rtol)))
     for s, b in zip(bounds.outputs, bounds.y_max):
         out[s] = int(np.sum(np.abs(run.signals[s]) > b * (1 + rtol)))
     return out
-
-
-def _summary(run: TrackRun, bounds: Bounds) -> dict:
-    v = violations(run, bounds)
-    sig = run.signals
-    row = {"law": run.law}
-    row.update({f"rms_{k}": val for k, val in to_display(
-        {k: float(np.sqrt(np.mean(sig[k] ** 2))) for k in MPC_OUTPUTS}).items()})
-    for s in bounds.inputs:
-        pk = float(np.abs(sig[s]).max())
-        row[f"peak_{s}"] = pk / 1e3 if s.startswith("u_") else pk
-    for s in bounds.outputs:
-        row[f"peak_{s}"] = float(np.abs(sig[s]).max()) * 1e3
-    row["input_violations"] = int(sum(v[s] for s in bounds.inputs))
-    row["output_exceedances"] = int(sum(v[s] for s in bounds.outputs))
-    row["saturated_or_outside"] = run.commanded
-    row["step_ms"] = run.step_seconds * 1e3
-    return row
-
-
-def compare_on_track(clmi: ConstrainedLMI, offline: OfflineMPC, p: VehicleParams,
-                     duration: float = 5.0, seed: int = 0, online_duration: float = 0.0,
-                     online_every: int = 20, F_unconstrained: np.ndarray | None = None):
-    """Off-line constrained MPC vs the clipped unconstrained law (and, if
-    ``online_duration > 0``, the on-line constrained MPC) on the same seeded
-    track.
-
-    Parameters
-    ----------
-    clmi : ConstrainedLMI
-        The constrained LMI (bounds, plant; the on-line law).
-    offline : OfflineMPC
-        From :func:`offline_ellipsoids`.
-    p : VehicleParams
-        Track, e.g. ``dataclasses.replace(p, track_roughness=4 * p.track_roughness)``.
-    duration : float
-        Seconds of track for the clipped and off-line laws (~0.1 s per second).
-    seed : int
-        Track seed (:func:`railvib.track.random_track`).
-    online_duration : float
-        Seconds for the on-line law (0: not run); it solves every
-        ``online_every`` samples, ~1 s per solve on an idle core.
-    online_every : int
-        Re-solve period of the on-line law (samples); the held gain's input
-        is clipped between solves (counted in ``saturated_or_outside``).
-    F_unconstrained : ndarray, optional
-        Gain to clip (default the central gain the thesis's LMI approaches).
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per law: RMS accelerations (%g) and deflections (mm), peak
-        forces (kN), voltages (V) and deflections (mm), samples beyond the
-        input bounds (``input_violations``) and beyond the deflection bounds
-        (``output_exceedances``), samples where the clipped law saturated /
-        the state left E_1 / the held gain was clipped
-        (``saturated_or_outside``), median time per step or per solve (ms).
-    """
-    import pandas as pd
-    lmi = clmi.base
-    F0 = central_gain_of(lmi) if F_unconstrained is None else np.asarray(F_unconstrained)
-    runs = [simulate_constrained(ClippedLaw(F0, clmi.bounds), lmi, p, duration, seed,
-                                 keep_states=False, name="clipped unconstrained"),
-            simulate_constrained(offline, lmi, p, duration, seed, keep_states=False,
-                                 name="off-line constrained")]
-    if online_duration > 0:
-        runs.append(simulate_constrained(clmi, lmi, p, online_duration, seed,
-                                         every=online_every, keep_states=False,
-                                         name=f"on-line constrained (every {online_every})"))
-    return pd.DataFrame([_summary(r, clmi.bounds) for r in runs]).set_index("law")
 
 
 def central_gain_of(lmi: MixedLMI) -> np.ndarray:

@@ -104,14 +104,18 @@ import numpy as np
 
 from .mpc import MPC_OUTPUTS, MixedLMI
 
-__all__ = ["SOLVERS", "DEFAULT_BLOCKS", "game_cost", "CondensedQP", "condense",
-           "default_points", "QPMPC", "finite_horizon_gain"]
+__all__ = ["SOLVERS", "DEFAULT_BLOCKS", "DEFAULT_MARGIN", "game_cost", "CondensedQP",
+           "condense", "default_points", "RearPreview", "QPMPC", "qp_mpc",
+           "finite_horizon_gain"]
 
 #: QP solvers :class:`QPMPC` can use (each imported only when asked for).
 SOLVERS = ("daqp", "osqp", "piqp", "proxqp")
 
 #: Default move blocking: block lengths in samples (horizon 127 samples).
 DEFAULT_BLOCKS = (1, 2, 4, 8, 16, 32, 64)
+#: Default tightening of the predicted deflection bound (a tenth of it): the
+#: prediction sets the track to zero, so the real deflection runs above it.
+DEFAULT_MARGIN = 0.1
 
 _BIG = 1e20
 #: The input bounds in the QP, as a fraction of the true bounds: a hair inside,
@@ -219,6 +223,9 @@ class CondensedQP:
     ``0.5 v' H v + f' v``. ``F`` the gain, ``u_scale`` (n_u,) the input
     scaling (N, V), ``blocks`` and ``points`` the structure, ``kinds`` a
     label per row (``"u0"``, ``"slack"``, ``"defl+"``, ``"defl-"``, ``"u"``).
+    ``W_rear`` (m, horizon): the rows' response to the rear track velocities
+    over the horizon (m/s), for the preview (:class:`QPMPC`); the rows'
+    offsets are then ``G x + W_rear w_rear``.
     """
 
     H: np.ndarray
@@ -234,6 +241,7 @@ class CondensedQP:
     points: tuple
     kinds: tuple
     margin: float
+    W_rear: np.ndarray
 
     @property
     def n_var(self) -> int:
@@ -318,12 +326,20 @@ def condense(lmi: MixedLMI, bounds, blocks=DEFAULT_BLOCKS, points=None,
     Phi = np.eye(n)
     Gam = np.zeros((n, nv))
     Phis, Gams = [Phi], [Gam]
+    # response of x_j to the rear track velocities w_r(0..N-1): Wx[j] (n, N)
+    b_rear = pl.B1[:, 1]
+    Wx = np.zeros((n, N))
+    Wxs = [Wx]
     for j in range(N):
         Gam = Acl @ Gam
         Gam[:, col(block_of[j])] += B2 @ Du
         Phi = Acl @ Phi
+        Wx = Acl @ Wx
+        Wx[:, j] += b_rear
         Phis.append(Phi)
         Gams.append(Gam)
+        Wxs.append(Wx)
+    rows_W = []
     rows_A, rows_G, lo, up, kinds = [], [], [], [], []
     # simple bounds: c_0 and s
     for i in range(nu):
@@ -331,6 +347,7 @@ def condense(lmi: MixedLMI, bounds, blocks=DEFAULT_BLOCKS, points=None,
         r[i] = 1.0
         rows_A.append(r)
         rows_G.append(F[i] / u_max[i])
+        rows_W.append(np.zeros(N))
         lo.append(-_U_INSIDE)
         up.append(_U_INSIDE)
         kinds.append("u0")
@@ -339,6 +356,7 @@ def condense(lmi: MixedLMI, bounds, blocks=DEFAULT_BLOCKS, points=None,
         r[nu + o] = 1.0
         rows_A.append(r)
         rows_G.append(np.zeros(n))
+        rows_W.append(np.zeros(N))
         lo.append(0.0)
         up.append(_BIG)
         kinds.append("slack")
@@ -347,6 +365,8 @@ def condense(lmi: MixedLMI, bounds, blocks=DEFAULT_BLOCKS, points=None,
         for o in range(ns):
             a = Cy[o] @ Gams[j] / y_max[o]
             g = Cy[o] @ Phis[j] / y_max[o]
+            wr = Cy[o] @ Wxs[j] / y_max[o]
+            rows_W += [wr, wr]
             r = a.copy()
             r[nu + o] -= 1.0                      # y - s <= yb
             rows_A.append(r)
@@ -366,9 +386,11 @@ def condense(lmi: MixedLMI, bounds, blocks=DEFAULT_BLOCKS, points=None,
         M = F @ Gams[j]
         M[:, col(b)] += Du
         Gx = F @ Phis[j]
+        Wu = F @ Wxs[j]
         for i in range(nu):
             rows_A.append(M[i] / u_max[i])
             rows_G.append(Gx[i] / u_max[i])
+            rows_W.append(Wu[i] / u_max[i])
             lo.append(-_U_INSIDE)
             up.append(_U_INSIDE)
             kinds.append("u")
@@ -384,7 +406,7 @@ def condense(lmi: MixedLMI, bounds, blocks=DEFAULT_BLOCKS, points=None,
         f[nu + o] = soft_linear
     return CondensedQP(H, f, np.array(rows_A), np.array(rows_G), np.array(lo), np.array(up),
                        nu + ns, F.copy(), u_max.copy(), blocks, points, tuple(kinds),
-                       float(margin))
+                       float(margin), np.array(rows_W))
 
 
 # ---------------------------------------------------------------------------
@@ -485,6 +507,67 @@ class _ProxQP:
 _BACKENDS = {"daqp": _DAQP, "osqp": _OSQP, "piqp": _PIQP, "proxqp": _ProxQP}
 
 
+class RearPreview:
+    r"""The rear wheelset's track velocities over the horizon, from the front
+    ones the states have already shown (wheelbase preview).
+
+    The rear input is the front one delayed by ``d = round(tau / Ts)``
+    samples (:func:`railvib.track.random_track`, (3.20)). The law sees the
+    states and its own inputs, so the track velocities of the previous
+    sample follow from the model:
+
+    .. math::
+
+        w(k-1) = B_1^{+} \left(x(k) - A x(k-1) - B_2 u(k-1)\right),
+
+    and for ``j < d`` the rear velocity ``w_r(k + j) = w_f(k + j - d)`` is a
+    front velocity already recovered. Velocities before the law's first call
+    are taken as zero (it knows nothing of them).
+
+    Parameters
+    ----------
+    lmi : MixedLMI
+        The plant (A, B_1, B_2).
+    delay_samples : int
+        ``d``; must be at least the horizon.
+    horizon : int
+        Samples of preview returned by :meth:`window`.
+    """
+
+    def __init__(self, lmi: MixedLMI, delay_samples: int, horizon: int):
+        d, N = int(delay_samples), int(horizon)
+        if not (N >= 1 and d >= N):
+            raise ValueError(f"the delay ({d} samples) must be at least the horizon ({N})")
+        self.d, self.N = d, N
+        self._A, self._B2 = lmi.A, lmi.B2
+        self._B1p = np.linalg.pinv(lmi.B1)
+        self.reset()
+
+    def reset(self):
+        """Forget the recovered velocities."""
+        self._hist = np.zeros(2 * self.d)
+        self._x, self._u, self._k = None, None, 0
+
+    def observe(self, x):
+        """Record the state of this sample (recovers w(k-1) from the last one)."""
+        k = self._k
+        if self._x is not None:
+            w = self._B1p @ (x - self._A @ self._x - self._B2 @ self._u)
+            i = (k - 1) % self.d
+            self._hist[i] = self._hist[i + self.d] = w[0]
+        self._x = x
+
+    def applied(self, u):
+        """Record the input applied at this sample; advance to the next."""
+        self._u = u
+        self._k += 1
+
+    def window(self) -> np.ndarray:
+        """``w_r(k .. k + N - 1)`` (m/s), shape (N,)."""
+        s = self._k % self.d
+        return self._hist[s:s + self.N]
+
+
 class QPMPC:
     r"""Condensed QP MPC (module doc): ``u = F_inf x + c_0`` at every sample.
 
@@ -498,6 +581,10 @@ class QPMPC:
         Label (default ``"QP MPC (<solver>)"``).
     sample_time : float
         Sample time (s) of the model the QP was built on.
+    preview : RearPreview, optional
+        Add the rear track velocities it recovers to the predictions of the
+        constrained rows (``W_rear`` of :class:`CondensedQP`); the cost is
+        unchanged, so the law is still ``F_inf x`` where no bound is near.
 
     Attributes
     ----------
@@ -522,14 +609,16 @@ class QPMPC:
     """
 
     def __init__(self, qp: CondensedQP, solver: str = "daqp", name: str | None = None,
-                 sample_time: float = 1e-3):
+                 sample_time: float = 1e-3, preview: RearPreview | None = None):
         if solver not in SOLVERS:
             raise ValueError(f"solver must be one of {SOLVERS}, got {solver!r}")
         if not (isinstance(sample_time, (int, float)) and math.isfinite(sample_time)
                 and sample_time > 0):
             raise ValueError(f"sample_time must be positive, got {sample_time!r}")
-        self.qp, self.solver = qp, solver
-        self.name = name or f"QP MPC ({solver})"
+        if preview is not None and preview.N != qp.W_rear.shape[1]:
+            raise ValueError("the preview's horizon must equal the QP's")
+        self.qp, self.solver, self.preview = qp, solver, preview
+        self.name = name or (f"QP MPC ({solver}" + (", rear preview)" if preview else ")"))
         self.sample_time = float(sample_time)
         self._u_max = qp.u_scale
         self._nu = qp.F.shape[0]
@@ -540,11 +629,16 @@ class QPMPC:
         self._backend = _BACKENDS[self.solver](self.qp)
         self.failures = self.demanded_over = self.calls = self.iterations = 0
         self.demand = np.zeros(self._nu)
+        if self.preview is not None:
+            self.preview.reset()
 
     def __call__(self, x) -> np.ndarray:
         """Input u (N, V) at the state x (SI, shape (n,))."""
         qp = self.qp
         g = qp.G @ x
+        if self.preview is not None:
+            self.preview.observe(x)
+            g = g + qp.W_rear @ self.preview.window()
         v, ok, it = self._backend.solve(qp.lower - g, qp.upper - g)
         self.calls += 1
         self.iterations = it
@@ -558,6 +652,20 @@ class QPMPC:
         if np.any(np.abs(u) > self._u_max * (1 + 1e-6)):
             self.demanded_over += 1
             u = np.clip(u, -self._u_max, self._u_max)
+        if self.preview is not None:
+            self.preview.applied(u)
         return u
 
     step = __call__
+
+
+def qp_mpc(lmi: MixedLMI, bounds, solver: str = "daqp", margin: float = DEFAULT_MARGIN,
+           blocks=DEFAULT_BLOCKS, points=None, name: str | None = None,
+           preview_delay: int | None = None) -> QPMPC:
+    """The QP law on the plant of ``lmi`` with ``bounds``: :func:`condense`
+    then :class:`QPMPC` (arguments as there); ``preview_delay`` (samples,
+    e.g. ``round(p.delay / lmi.Ts)``) adds a :class:`RearPreview`."""
+    qp = condense(lmi, bounds, blocks=blocks, points=points, margin=margin)
+    preview = (None if preview_delay is None
+               else RearPreview(lmi, preview_delay, qp.W_rear.shape[1]))
+    return QPMPC(qp, solver, name=name, sample_time=lmi.Ts, preview=preview)
