@@ -2,9 +2,8 @@
 as LMIs, the off-line nested ellipsoids of Wan & Kothare (2003), checked by
 eigenvalues and by sampling, independently of the solver.
 
-Five LMI solves (~1 s each on an idle machine, 15-30 s each when the two
-cores are shared by many jobs); the two tests that add three solves are
-marked slow."""
+Seven LMI solves (the two off-line ellipsoids, two of the online law, and
+three in the two tests marked slow)."""
 
 import dataclasses
 
@@ -57,6 +56,8 @@ def test_bounds_and_bad_input(lmi, bounds, clmi):
     np.testing.assert_array_equal(bounds.u_max, [4e3, 4e3, 1e3, 1e3, 1e3])
     assert bounds.outputs == ("defl_L", "defl_R")
     np.testing.assert_array_equal(bounds.y_max, [mc.DEFLECTION_MAX] * 2)
+    # the per-sample working space: three times section 6.2.2's 12 mm read as an RMS limit
+    assert mc.DEFLECTION_MAX == pytest.approx(3 * 0.012)
     with pytest.raises(ValueError):
         mc.constraint_bounds(lmi, force=-1.0)
     with pytest.raises(ValueError):
@@ -129,20 +130,48 @@ def test_gain_changes_with_the_size_of_the_state(offline):
     assert "u_R" in outer.active() and "gamma" not in inner.active()
 
 
-def test_offline_law_on_rough_track_has_no_violations(rough_run, offline, bounds):
+def test_offline_law_keeps_its_input_bounds_as_built(rough_run, offline, bounds):
+    """An implementation check, not a result: inside an ellipsoid its gain
+    keeps the input bounds (Cauchy-Schwarz), outside E_1 the radial
+    projection keeps them; the demand recorded outside E_1 is the unprojected
+    F_1 x, so a count of demanded inputs beyond a bound can be non-zero."""
     X = rough_run.states
     inside = np.array([offline.index(x) >= 0 for x in X])
     assert inside.sum() > 0.5 * X.shape[0]
     U = np.array([offline.step(x) for x in X[inside]])
     assert np.all(np.abs(U) <= bounds.u_max * (1 + 1e-9))
-    # outside E_1 the radial projection keeps the bounds too
     v = mc.violations(rough_run, bounds)
     assert all(v[s] == 0 for s in bounds.inputs), v
-    # and the law is the gain of the smallest ellipsoid containing x
+    # the plain look-up is the gain of the smallest ellipsoid containing x
+    plain = offline.with_interpolation(False)
     x = X[np.argmax(inside)]
-    i = offline.index(x)
-    if not (offline.interpolate and i < len(offline) - 1 and offline.pair_ok[i]):
-        np.testing.assert_allclose(offline.step(x), offline.F[i] @ x)
+    i = plain.index(x)
+    np.testing.assert_allclose(plain.step(x), plain.F[i] @ x)
+    # outside E_1: applied = demand / sqrt(level), demand = F_1 x
+    x_out = 3.0 * offline.steps[0].x0
+    assert offline.index(x_out) == -1
+    u = offline.step(x_out)
+    np.testing.assert_allclose(offline.demand, offline.F[0] @ x_out)
+    np.testing.assert_allclose(u, offline.demand / np.sqrt(offline.levels(x_out)[0]))
+
+
+def test_online_law_holds_its_gain_and_clips_between_solves(clmi, lmi, bounds, p):
+    """OnlineLMILaw solves at the first nonzero state and every ``every``
+    samples; in between the held gain's demand is clipped (counted in the
+    records as demanded inputs beyond a bound)."""
+    law = mc.OnlineLMILaw(clmi, every=20)
+    p4 = dataclasses.replace(p, track_roughness=4 * p.track_roughness)
+    run = mc.simulate_constrained(law, lmi, p4, 0.03, seed=1)
+    assert len(law.steps) == 2 and len(law.solve_seconds) == 2 and law.failures == 0
+    X = run.states
+    F_held = law.steps[-1].F
+    x = X[-1]
+    u = law(x)                                   # sample 30: no solve, held gain
+    np.testing.assert_allclose(law.demand, F_held @ x)
+    np.testing.assert_allclose(u, np.clip(F_held @ x, -bounds.u_max, bounds.u_max))
+    assert "every 20" in law.name and law.sample_time == lmi.Ts
+    with pytest.raises(ValueError):
+        mc.OnlineLMILaw(clmi, every=0)
 
 
 @pytest.mark.slow
@@ -176,12 +205,10 @@ def test_unconstrained_limit_reproduces_mixed_lmi(lmi, bounds, direction):
 def test_interpolated_law_keeps_the_bounds_by_convexity(offline, rough_run, bounds):
     """Wan & Kothare's interpolation u = (l F_i + (1-l) F_i+1) x with
     x'(l Q_i^-1 + (1-l) Q_i+1^-1) x = 1 keeps the input bounds whatever the
-    invariance check says (the bound is jointly convex in (F, Q^-1)); forced
-    on for every pair here."""
-    import copy
-    law = copy.copy(offline)
-    law.pair_ok = np.ones(len(offline) - 1, bool)
-    law.interpolate = True
+    invariance check says (the bound is jointly convex in (F, Q^-1));
+    ``interpolate="always"`` uses it for every pair."""
+    law = offline.with_interpolation("always")
+    assert "interpolated always" in law.name
     X = rough_run.states
     ring = [x for x in X if 0 <= law.index(x) < len(law) - 1]
     assert len(ring) > 50
@@ -190,6 +217,8 @@ def test_interpolated_law_keeps_the_bounds_by_convexity(offline, rough_run, boun
     # it is a genuine interpolation: differs from the plain look-up somewhere
     plain = np.array([offline.F[offline.index(x)] @ x for x in ring])
     assert np.abs(U - plain).max() > 1e-3 * np.abs(plain).max()
+    with pytest.raises(ValueError):
+        offline.with_interpolation("sometimes")
 
 
 def test_direction_from_states_is_normalised_and_checked(lmi, rough_run, direction):
