@@ -29,7 +29,7 @@ SHARE_OF_ALLOWANCE = 1e-3
 #: 8.4, stopped at a relative gap of 1e-7, and chapter 9's MPC row built on
 #: it): a change of the inputs moves the solver's stopping point, by about
 #: 2e-5 relative in the voltages. Allowed ten times the share, and no more.
-SOLVER_LIMITED = {"Table 8.4": 1e-2, "Table 9.1 | MPC": 1e-2}
+SOLVER_LIMITED = dict.fromkeys(scorecard.SOLVER_LIMITED, 1e-2)
 
 
 def perturbed_parameters(seed=0, size=RELATIVE_INPUT):

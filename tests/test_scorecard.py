@@ -365,8 +365,14 @@ def test_stored_dependencies_match_a_fresh_perturbation_run():
     fresh = scorecard.dependencies()
     stored = scorecard.stored_dependencies()
     assert set(fresh) == set(stored)
+
+    def tolerance(key):
+        # an LMI stopped at the solver's tolerance moves by ~2e-5 relative with any
+        # change of its inputs: 2e-3 in an elasticity measured with a 1 % perturbation
+        return 1e-2 if key.startswith(scorecard.SOLVER_LIMITED) else 1e-3
+
     differ = {k: (stored[k], fresh[k]) for k in stored if sorted(stored[k]) != sorted(fresh[k])
-              or any(abs(fresh[k][c] - stored[k][c]) > 1e-3 * max(1.0, abs(stored[k][c]))
+              or any(abs(fresh[k][c] - stored[k][c]) > tolerance(k) * max(1.0, abs(stored[k][c]))
                      for c in stored[k])}
     assert not differ, differ
 

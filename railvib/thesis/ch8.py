@@ -111,10 +111,20 @@ for _key, (_table, _err, _rows) in _TABLES.items():
                 ("ch8_rms", _key, _piezo, _out), 8, tuple(dict.fromkeys(_notes))))
 
 
+def _study(cal) -> tuple:
+    """What chapter 8 takes from the calibration: the piezo constants and
+    configuration 3. Results are cached on these (not on the whole
+    calibration), so a change of the K_1 weights recomputes nothing here."""
+    return cal.piezo(), cal.configuration(3)
+
+
 def design(p: VehicleParams, cal, table: str, with_piezo: bool):
     """The centralized design behind Table 8.1, 8.2 or 8.3 (a
     :class:`railvib.controllers.design.Design`)."""
-    pz, cfg = cal.piezo(), cal.configuration(3)
+    return _design(p, *_study(cal), table, bool(with_piezo))
+
+
+def _design(p, pz, cfg, table, with_piezo):
     if table == "8.1":
         return centralized.h2_design(p, centralized.constant_weights(p), with_piezo, pz, cfg)
     if table == "8.2":
@@ -124,26 +134,33 @@ def design(p: VehicleParams, cal, table: str, with_piezo: bool):
     raise KeyError(f"unknown chapter-8 design table {table!r}")
 
 
-@lru_cache(maxsize=None)
 def table_8_4(p: VehicleParams, cal, n_modes: int = 2, gamma2: float = mpc.GAMMA2) -> dict:
     """Table 8.4 from the fixed gain (one LMI solve per row) by the exact
     delayed covariance: ``{"without piezo"|"with piezo": {name: RMS}}`` in
     %g, mm, kN, V."""
-    rows = {}
-    for label, on in (("without piezo", False), ("with piezo", True)):
-        sysd = mpc.discrete_model(p, cal.piezo(), cal.configuration(3), mpc.TS, on, n_modes)
-        lmi = mpc.MixedLMI(sysd, gamma2)
-        step = mpc.fixed_gain(lmi)
-        rows[label] = mpc.sampled_rms(lmi, step.F, p)
-    return rows
+    return _table_8_4(p, *_study(cal), n_modes, gamma2)
 
 
 @lru_cache(maxsize=None)
+def _table_8_4(p, pz, cfg, n_modes, gamma2):
+    rows = {}
+    for label, on in (("without piezo", False), ("with piezo", True)):
+        lmi, F = _gain(p, pz, cfg, on, n_modes, gamma2)
+        rows[label] = mpc.sampled_rms(lmi, F, p)
+    return rows
+
+
 def rms(p: VehicleParams, cal, table: str, with_piezo: bool) -> dict:
     """RMS (tables' units) of the loop behind one row of Tables 8.1-8.4."""
+    return _rms(p, *_study(cal), table, bool(with_piezo))
+
+
+@lru_cache(maxsize=None)
+def _rms(p, pz, cfg, table, with_piezo):
     if table == "8.4":
-        return table_8_4(p, cal)["with piezo" if with_piezo else "without piezo"]
-    return centralized.design_rms(p, design(p, cal, table, with_piezo))
+        return _table_8_4(p, pz, cfg, 2, mpc.GAMMA2)["with piezo" if with_piezo else
+                                                     "without piezo"]
+    return centralized.design_rms(p, _design(p, pz, cfg, table, with_piezo))
 
 
 def compute(p: VehicleParams, quantity: tuple, cal) -> float:
@@ -155,12 +172,15 @@ def compute(p: VehicleParams, quantity: tuple, cal) -> float:
     return rms(p, cal, table, bool(with_piezo))[output]
 
 
-@lru_cache(maxsize=None)
 def _table_8_4_gain(p: VehicleParams, cal, with_piezo: bool, n_modes: int = 2,
                     gamma2: float = mpc.GAMMA2):
     """``(lmi, F)``: the fixed gain behind one row of Table 8.4 (as :func:`table_8_4`)."""
-    sysd = mpc.discrete_model(p, cal.piezo(), cal.configuration(3), mpc.TS, with_piezo,
-                              n_modes)
+    return _gain(p, *_study(cal), bool(with_piezo), n_modes, gamma2)
+
+
+@lru_cache(maxsize=None)
+def _gain(p, pz, cfg, with_piezo, n_modes, gamma2):
+    sysd = mpc.discrete_model(p, pz, cfg, mpc.TS, with_piezo, n_modes)
     lmi = mpc.MixedLMI(sysd, gamma2)
     return lmi, mpc.fixed_gain(lmi).F
 
@@ -251,8 +271,7 @@ HINF_WEIGHT_SETS = {"caption (Fig. 8.17)": centralized.HINF_CAPTION,
 
 
 @lru_cache(maxsize=None)
-def _hinf(p: VehicleParams, cal, with_piezo: bool, margin: float, route: str, weights: str):
-    pz, cfg = cal.piezo(), cal.configuration(3)
+def _hinf(p: VehicleParams, pz, cfg, with_piezo: bool, margin: float, route: str, weights: str):
     w = centralized.hinf_weights(p, **HINF_WEIGHT_SETS[weights])
     central = centralized.hinf_design(p, w, with_piezo, pz, cfg, margin=margin)
     if route == "central":
@@ -267,7 +286,7 @@ def hinf_route_design(p: VehicleParams, cal, with_piezo: bool, margin: float = 1
                       route: str = "central", weights: str = "caption (Fig. 8.17)"):
     """The :class:`~railvib.controllers.design.Design` behind
     :func:`hinf_rms` (same arguments; cached)."""
-    return _hinf(p, cal, bool(with_piezo), float(margin), route, weights)
+    return _hinf(p, *_study(cal), bool(with_piezo), float(margin), route, weights)
 
 
 def hinf_rms(p: VehicleParams, cal, with_piezo: bool, margin: float = 1.01,

@@ -10,7 +10,7 @@ import math
 
 import pandas as pd
 
-from .cli import CLASSES
+from .rows import CLASSES
 
 __all__ = ["scorecard_frame", "side_by_side", "status_counts", "print_comparison",
            "scorecard_figure", "calibration_frame", "TIERS", "TIER_STYLE",

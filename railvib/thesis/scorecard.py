@@ -64,13 +64,13 @@ from functools import lru_cache
 from pathlib import Path
 
 from ..params import VehicleParams, thesis_defaults
-from . import calibrations, ch4, ch5, ch6, ch7, ch8, ch9, cli, errata
+from . import calibrations, ch4, ch5, ch6, ch7, ch8, ch9, errata, rows as scorecard_rows
 from .printed import Published
 
 __all__ = ["SOURCES", "CLASSES", "published", "reproduce", "dependencies", "entries",
            "headline", "format_table", "format_headline", "strict_allowance",
            "constant_uncertainties", "allowance", "allowed_deviation", "DEPENDENCIES_FILE", "PERTURBATION",
-           "THRESHOLD", "IDENTICAL_SHARE", "main"]
+           "THRESHOLD", "IDENTICAL_SHARE", "SOLVER_LIMITED"]
 
 #: (printed entries, compute(p, quantity, cal)) of each chapter module.
 SOURCES = [(ch4.PUBLISHED, ch4.compute), (ch5.PUBLISHED, ch5.compute),
@@ -85,8 +85,15 @@ THRESHOLD = 1e-4
 #: Two model values closer than this share of the strict allowance are one
 #: prediction (the later entry is a ``reprint`` with ``identical_to``).
 IDENTICAL_SHARE = 1e-3
+#: Entries whose value comes out of an LMI solved to the convex solver's
+#: stopping tolerance (Table 8.4's fixed MPC gain, and chapter 9's MPC row
+#: built on it): any change of the inputs, even at round-off level, moves the
+#: solver's stopping point and with it these values, by about 2e-5 relative
+#: (tests/test_roundoff.py); their elasticities carry that noise divided by
+#: :data:`PERTURBATION`. Key prefixes.
+SOLVER_LIMITED = ("Table 8.4 |", "Table 9.1 | MPC |")
 #: The classes of :func:`entries`, each entry in exactly one.
-CLASSES = cli.CLASSES
+CLASSES = scorecard_rows.CLASSES
 
 
 def published(chapters=None) -> list[Published]:
@@ -301,19 +308,18 @@ def entries(chapters=None, status=None) -> list[dict]:
         hypotheses, errata, duplicate_of, identical_to, echo_of, derived,
         counted`` (module doc). ``relative`` is None for a printed zero.
     """
-    return cli.select(copy.deepcopy(list(_thesis_rows())), chapters, status)
+    return scorecard_rows.select(copy.deepcopy(list(_thesis_rows())), chapters, status)
 
 
 def headline(rows: list[dict] | None = None) -> dict:
-    """Counts behind the book's one headline (:func:`railvib.thesis.cli.headline`);
+    """Counts behind the book's one headline (:func:`railvib.thesis.rows.headline`);
     all entries when ``rows`` is None."""
-    return cli.headline(entries() if rows is None else rows)
+    return scorecard_rows.headline(entries() if rows is None else rows)
 
 
 def format_headline(h: dict | None = None) -> str:
     """The headline sentence (of all entries when ``h`` is None)."""
-    return cli.format_headline(headline() if h is None else h)
+    return scorecard_rows.format_headline(headline() if h is None else h)
 
 
-format_table = cli.format_table
-main = cli.main
+format_table = scorecard_rows.format_table
