@@ -27,8 +27,9 @@ All counts are measured on the simulated records. The last line is
     mpc real-time: <law> <t> ms per step, keeps <x> % of clipping's improvement,
     deflection exceedances <n> (clipping <m>), input violations <k>
 
-for the best real-time law (median step <= 0.1 ms; fewest exceedances, then
-no demanded input beyond a bound, then the largest share): t its median
+for the best real-time law (median step <= 0.1 ms; fewest exceedances on
+the rough record, then over the seeds of step 4, then no demanded input
+beyond a bound, then the largest share): t its median
 per-step time in this run (beside the online solve of step 3), x = 100
 (passive - law) / (passive - clipping) in RMS centre acceleration on the
 rough record, n and m the samples beyond the deflection bound there for the
@@ -122,7 +123,7 @@ def main():
     qp_prev = mq.qp_mpc(lmi, bounds, preview_delay=delay)
     t0 = time.perf_counter()
     off = mc.offline_ellipsoids(clmi, mc.default_direction(lmi, p),
-                                np.geomspace(1.5, 192.0, args.ellipsoids))
+                                np.geomspace(1.5, 150.0, args.ellipsoids))
     t_off = time.perf_counter() - t0
     print(f"\noff-line: {len(off)} ellipsoids built ({len(off.skipped)} scales skipped) in "
           f"{t_off:.1f} s; pairs where Wan & Kothare's interpolation condition holds: "
@@ -142,14 +143,21 @@ def main():
 
     # 4. seeds
     rows = []
+    first = int(delay)                     # samples before the preview has seen anything
     for s in range(args.seeds):
-        df, _ = cmp.compare([passive, clip, qp, qp_prev], lmi, rough, args.duration, s, bounds)
+        df, recs = cmp.compare([passive, clip, qp, qp_prev], lmi, rough, args.duration, s, bounds)
         row = {"seed": s}
         for name, short in zip(df.index[1:], ("clipping", "QP", "QP+preview")):
             row[f"{short} exceed"] = int(df.loc[name, "exceedances"])
             row[f"{short} share %"] = float(df.loc[name, "share_of_clipping"])
+        D = np.vstack([np.abs(recs[qp_prev.name].signals[o]) for o in bounds.outputs]).T
+        row["QP+preview exceed after first delay"] = int(np.sum(np.any(
+            D[first:] > bounds.y_max * (1 + 1e-9), axis=1)))
         rows.append(row)
     seeds_df = pd.DataFrame(rows).set_index("seed")
+    seed_totals = {clip.name: seeds_df["clipping exceed"].sum(),
+                   qp.name: seeds_df["QP exceed"].sum(),
+                   qp_prev.name: seeds_df["QP+preview exceed"].sum()}
     print(f"\n4. seeds of the rough roughness, {args.duration:g} s each")
     with pd.option_context("display.width", 250):
         print(seeds_df.round(1).to_string())
@@ -168,9 +176,16 @@ def main():
 
     # the line
     fast = rough_df[rough_df["step_median_ms"] <= 0.1].drop(index=["passive"], errors="ignore")
-    fast = fast[~fast.index.str.startswith("clipping")]
-    best_name = fast.sort_values(["exceedances", "demanded_over", "share_of_clipping"],
-                                 ascending=[True, True, False]).index[0]
+    fast = fast[~fast.index.str.startswith("clipping")].copy()
+    fast["seed_exceedances"] = [seed_totals.get(i, np.inf) for i in fast.index]
+    best_name = fast.sort_values(["exceedances", "seed_exceedances", "demanded_over",
+                                  "share_of_clipping"],
+                                 ascending=[True, True, True, False]).index[0]
+    print(f"\nreal-time candidates (median step <= 0.1 ms), ranked by exceedances on the rough "
+          f"record, then over the {args.seeds} seeds, then demanded inputs beyond a bound, "
+          f"then share:")
+    print(fast[["exceedances", "seed_exceedances", "demanded_over", "share_of_clipping",
+                "step_median_ms"]].round(3).to_string())
     best = rough_df.loc[best_name]
     clip_row = rough_df.loc[clip.name]
     t_same_run = short_df.loc[best_name, "step_median_ms"]

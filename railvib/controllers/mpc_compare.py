@@ -30,10 +30,11 @@ the unconstrained law achieves which a law keeps (above 100: more).
 The records
 -----------
 :data:`ROUGH_FACTOR` times the thesis's roughness, seed :data:`ROUGH_SEED`:
-the record on which clipping the unconstrained law first passes the 36 mm
-deflection bound of :mod:`railvib.controllers.mpc_constrained` (on the thesis's
-track it does not); chapter 8 states how many samples it passes there and
-runs the same laws on the thesis's track and on other seeds.
+a record on which clipping the unconstrained law passes the per-sample
+deflection bound of :mod:`railvib.controllers.mpc_constrained` (on the
+thesis's track it does not); chapter 8 counts how many samples it passes
+there and runs the same laws on the thesis's track, and
+``benchmarks/bench_mpc.py`` on other seeds.
 
 Units: SI in the records; the summary rows are in display units (%g, mm,
 kN, V, ms).
@@ -52,8 +53,8 @@ from ..params import VehicleParams
 from ..track import random_track
 from .mpc import MPC_OUTPUTS, MixedLMI
 
-__all__ = ["ROUGH_FACTOR", "ROUGH_SEED", "PassiveLaw", "LawRecord", "simulate_law",
-           "wb_rms", "summarise", "compare", "rough_track"]
+__all__ = ["ROUGH_FACTOR", "ROUGH_SEED", "COLUMNS", "PassiveLaw", "LawRecord", "simulate_law",
+           "wb_rms", "summarise", "compare", "for_display", "rough_track"]
 
 #: The rough record's roughness as a multiple of the thesis's (module doc).
 ROUGH_FACTOR = 3.0
@@ -61,6 +62,15 @@ ROUGH_FACTOR = 3.0
 ROUGH_SEED = 0
 
 _G = 9.81
+
+#: Display names of the summary columns (:func:`for_display`), in table order.
+COLUMNS = {"acc_C": "acc C (%g)", "share_of_clipping": "share of clipping's gain (%)",
+           "acc_L": "acc L (%g)", "acc_R": "acc R (%g)", "Wb_acc_C": "Wb acc C (%g)",
+           "peak_defl": "peak defl (mm)", "exceedances": "samples beyond defl bound",
+           "peak_force": "peak force (kN)", "peak_voltage": "peak voltage (V)",
+           "demanded_over": "demand beyond input bound", "clipped": "samples clipped",
+           "step_median_ms": "step median (ms)", "step_p99_ms": "step p99 (ms)",
+           "step_max_ms": "step worst (ms)"}
 
 
 def rough_track(p: VehicleParams, factor: float = ROUGH_FACTOR) -> VehicleParams:
@@ -245,6 +255,12 @@ def summarise(rec: LawRecord, bounds, settle: float = 0.0) -> dict:
     row["step_p99_ms"] = 1e3 * float(np.quantile(ts, 0.99))
     row["step_max_ms"] = 1e3 * float(np.max(ts))
     return row
+
+
+def for_display(df):
+    """The summary columns of :func:`compare` under their display names
+    (:data:`COLUMNS`), in that order."""
+    return df[[c for c in COLUMNS if c in df.columns]].rename(columns=COLUMNS)
 
 
 def compare(laws, lmi: MixedLMI, p: VehicleParams, duration: float, seed: int = 0,

@@ -1025,6 +1025,8 @@ def simulate_constrained(law, lmi: MixedLMI, p: VehicleParams, duration: float,
     Returns
     -------
     TrackRun
+        ``demanded_over`` is counted against the bounds of
+        :func:`constraint_bounds` with their defaults.
 
     See Also
     --------
