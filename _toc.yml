@@ -28,5 +28,6 @@ parts:
           - file: chapters/api/controllers_decentralized
           - file: chapters/api/controllers_centralized
           - file: chapters/api/controllers_mpc
+          - file: chapters/api/studies
           - file: chapters/api/thesis_record
           - file: chapters/api/thesis_chapters
