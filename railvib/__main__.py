@@ -1,10 +1,24 @@
 """Command line: ``python -m railvib COMMAND [options]`` (``--help`` lists them)."""
 
+import os
 import sys
 
 from .thesis import cli
 
-COMMANDS = {"scorecard": cli.main}
+
+def _benchmark(argv) -> int:
+    # The benchmark's matrices are small (tens of states): OpenBLAS's threads
+    # only add overhead there, and a great deal on a loaded machine
+    # (benchmarks/bench_benchmark.py times both). One thread unless the user
+    # chose otherwise; this must precede the first import of numpy.
+    if "numpy" not in sys.modules:
+        for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+            os.environ.setdefault(var, "1")
+    from .thesis.benchmark import main
+    return main(argv)
+
+
+COMMANDS = {"scorecard": cli.main, "benchmark": _benchmark}
 
 HELP = """\
 usage: python -m railvib COMMAND [options]
@@ -22,6 +36,15 @@ commands:
                 --update-dependencies  recompute which entries depend on a calibrated
                                      constant (about a minute)
               `python -m railvib scorecard --help` gives the details.
+  benchmark   the thesis's controllers and yours on the thesis's vehicle or yours:
+              RMS, comfort, limits, speed sweep, Monte Carlo robustness, spillover.
+                --controller FILE.py a file defining controller(setup) (repeatable)
+                --vehicle FILE.toml  VehicleParams fields in SI units
+                --designs NAMES      the thesis's designs to include (default all; none)
+                --draws N --seed S   Monte Carlo vehicles per design and their seed
+                --json               strict JSON, SI units
+                --out DIR            an HTML report with its figures, and the JSON
+              `python -m railvib benchmark --help` gives the details.
 
 Rerunning a chapter with your own parameters, the book and the tests are
 commands of dev.py in the repository:
