@@ -48,7 +48,7 @@ import scipy.linalg as sla
 from scipy.signal import lfilter
 
 from .params import VehicleParams, GRAVITY
-from .signals import indices
+from .signals import display_factor, indices
 from .track import white_noise_intensity, velocity_psd, random_track, pulse_input
 
 __all__ = ["UnstableSystemError", "balance", "modal_recursion", "state_covariance", "rms", "rms_frequency",
@@ -909,9 +909,9 @@ def pulse_response(sys, p: VehicleParams, duration: float = 5.0, dt: float = 1e-
 def to_display(values: dict) -> dict:
     r"""Convert SI values for display.
 
-    The conversion is chosen from the name: ``acc*`` from m/s^2 to %g,
-    ``defl*`` from m to mm, ``u_*`` and ``force*`` from N to kN; any other
-    value is returned unchanged.
+    The conversion is chosen from the name (:data:`railvib.signals.UNITS`):
+    ``acc*`` from m/s^2 to %g, ``defl*`` from m to mm, ``u_*`` and
+    ``force*`` from N to kN; any other value is returned unchanged.
 
     Parameters
     ----------
@@ -932,14 +932,4 @@ def to_display(values: dict) -> dict:
     >>> to_display({"acc_C": 0.0981, "defl_L": 0.005, "u_L": 1500.0, "v_1": 2.0})
     {'acc_C': 1.0, 'defl_L': 5.0, 'u_L': 1.5, 'v_1': 2.0}
     """
-    shown = {}
-    for name, v in values.items():
-        if name.startswith("acc"):
-            shown[name] = 100 * v / GRAVITY
-        elif name.startswith("defl"):
-            shown[name] = 1000 * v
-        elif name.startswith(("u_", "force")):
-            shown[name] = v / 1000
-        else:
-            shown[name] = v
-    return shown
+    return {name: v * display_factor(name) for name, v in values.items()}

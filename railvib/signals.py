@@ -1,12 +1,60 @@
-"""Looking up named signals of a ``control.StateSpace``.
+"""Named signals: their units, and their positions in a ``control.StateSpace``.
 
-Models and controllers in railvib are connected by signal name; these helpers
-turn names into row and column positions and fail loudly on a typo.
+Models and controllers in railvib are connected by signal name. The name's
+prefix says what a signal is and so its unit (:data:`UNITS`, the one table
+of units: SI inside the package, the display unit of the thesis's tables
+for showing it); the index helpers turn names into row and column
+positions and fail loudly on a typo.
 """
 
 from __future__ import annotations
 
-__all__ = ["indices", "output_indices", "input_indices"]
+from .params import GRAVITY
+
+__all__ = ["UNITS", "unit", "display_unit", "display_factor", "indices", "output_indices",
+           "input_indices"]
+
+#: Signal families by name prefix: ``prefix -> (SI unit, display unit, factor
+#: from SI to display)``. Accelerations ``acc_*`` in %g (of :data:`GRAVITY`),
+#: deflections ``defl_*`` in mm, forces ``u_*`` (and ``force*``) in kN,
+#: voltages ``V_*`` (actuators) and ``s_*`` (sensors) in V, track velocity
+#: inputs ``w_*`` in m/s.
+UNITS = {
+    "acc": ("m/s^2", "%g", 100.0 / GRAVITY),
+    "defl_rate": ("m/s", "m/s", 1.0),
+    "defl": ("m", "mm", 1e3),
+    "u_": ("N", "kN", 1e-3),
+    "force": ("N", "kN", 1e-3),
+    "V_": ("V", "V", 1.0),
+    "s_": ("V", "V", 1.0),
+    "w_": ("m/s", "m/s", 1.0),
+}
+
+
+def _family(name: str):
+    if isinstance(name, str):
+        for prefix, family in UNITS.items():
+            if name.startswith(prefix):
+                return family
+    return None
+
+
+def unit(name: str) -> str | None:
+    """SI unit of the signal ``name`` (None for a name of no known family)."""
+    f = _family(name)
+    return f[0] if f else None
+
+
+def display_unit(name: str) -> str | None:
+    """Display unit of the signal ``name`` (%g, mm, kN, V, ...; None if unknown)."""
+    f = _family(name)
+    return f[1] if f else None
+
+
+def display_factor(name: str) -> float:
+    """Factor from the SI value of ``name`` to its display unit (1 if unknown)."""
+    f = _family(name)
+    return f[2] if f else 1.0
 
 
 def indices(labels, names, what: str = "signals") -> list[int]:

@@ -329,3 +329,14 @@ def test_allowed_entries_are_explained_and_exist():
 def test_no_thesis_result_outside_the_thesis_layer():
     found = find_results()
     assert not found, "\n".join(f"{rel}:{i}: {text}  (= {key})" for rel, i, text, key in found)
+
+
+def test_every_package_is_installed():
+    """pyproject.toml lists its packages by name: a new subpackage must be added
+    there, or a non-editable install would leave it out."""
+    import tomllib
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+                 ["packages"])
+    found = {".".join(f.parent.relative_to(ROOT).parts) for f in PACKAGE.rglob("__init__.py")
+             if not SKIP_DIRS & set(f.parts)}
+    assert found == listed, {"not listed": sorted(found - listed), "gone": sorted(listed - found)}

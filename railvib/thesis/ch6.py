@@ -43,6 +43,7 @@ from scipy.optimize import brentq
 
 from ..actuators import hydraulic
 from ..controllers import loops
+from ..signals import display_unit
 from ..controllers.lqg import lqg, Q1_DEFAULT, Q2_DEFAULT
 from ..controllers.skyhook import skyhook
 from ..model import vehicle
@@ -77,11 +78,10 @@ for _row, (_flex, _values) in _T61_PASSIVE.items():
                                    ("passive_rms", _flex, _out), 6, _notes))
 
 _OUTPUTS = ["acc_C", "acc_L", "acc_R", "defl_L", "defl_R", "u_L", "u_R"]
-_UNITS = {"acc": "%g", "defl": "mm", "u": "kN"}
 
 
 def _unit(output):
-    return _UNITS[output.split("_")[0]]
+    return display_unit(output)
 
 
 def _notes(quantity):

@@ -35,6 +35,7 @@ import numpy as np
 from scipy import optimize
 
 from .. import assess, model
+from ..signals import display_unit
 from ..actuators.placement import Configuration
 from ..controllers.skyhook import skyhook
 from ..controllers import decentralized as dc, loops, structural_damping as sd
@@ -88,7 +89,6 @@ for cfg, mode, label, *texts in _T71:
             erratum="E7.2" if off else None))
 
 # --- RMS tables ------------------------------------------------------------------
-_UNIT = {"acc": "%g", "defl": "mm", "u": "kN", "V": "V"}
 
 
 #: Records naming whole printed rows: the G + K_1 row printed with two sets of
@@ -114,7 +114,7 @@ def _add(table, row, labels, outputs, texts, config, k2, extra_of=None):
         if extra_of is not None:
             notes += extra_of(out)
         PUBLISHED.append(Published(
-            table, row, label, float(text), _UNIT[out.split("_")[0]], _decimals(text),
+            table, row, label, float(text), display_unit(out), _decimals(text),
             q, 7, notes + _ROW_NOTES.get((table, row), ())))
 
 

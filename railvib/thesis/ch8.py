@@ -59,6 +59,7 @@ import numpy as np
 
 from ..controllers import centralized, mpc
 from ..params import VehicleParams, thesis_defaults
+from ..signals import display_unit
 from .ch4 import MODEL_READINGS
 from .printed import Published
 
@@ -71,7 +72,6 @@ _LABELS = ["Vert. Acce. centre", "Vert. Acce. left", "Vert. Acce. right",
            "Susp. Def. left", "Susp. Def. right", "Susp. forces left",
            "Susp. forces right", "Piezo Actu. Voltages A1", "Piezo Actu. Voltages A2",
            "Piezo Actu. Voltages A3"]
-_UNITS = {"acc": "%g", "defl": "mm", "u": "kN", "V": "V"}
 
 _TABLES = {
     "8.1": ("Table 8.1", "E8.2", [
@@ -107,7 +107,7 @@ for _key, (_table, _err, _rows) in _TABLES.items():
             if _key == "8.3":
                 _notes += ("E8.6",)            # the level above gamma_opt, not printed
             PUBLISHED.append(Published(
-                _table, _row, _label, _value, _UNITS[_out.split("_")[0]], _dec,
+                _table, _row, _label, _value, display_unit(_out), _dec,
                 ("ch8_rms", _key, _piezo, _out), 8, tuple(dict.fromkeys(_notes))))
 
 

@@ -32,6 +32,7 @@ from typing import Callable
 import pandas as pd
 
 from railvib.params import VehicleParams, thesis_defaults
+from railvib.signals import display_unit
 
 __all__ = ["THESIS_SPEED_KMH", "THESIS_ROUGHNESS", "CHAPTERS", "KNOBS", "Knob", "check_knobs",
            "display_value", "operating_point", "knob_defaults", "unit_label", "changed", "beside",
@@ -241,15 +242,12 @@ def changed(your_run: Callable, knobs: dict) -> dict:
     return {k: (defaults[k], v) for k, v in knobs.items() if not _same(defaults[k], v)}
 
 
-_UNITS = (("acc_", "%g"), ("defl_", "mm"), ("u_", "kN"), ("V_", "V"))
-
-
 def unit_label(column: str) -> str:
     """``acc_C`` -> ``acc_C (%g)``: the display unit of a railvib output name."""
-    for prefix, unit in _UNITS:
-        if isinstance(column, str) and column.startswith(prefix) and "(" not in column:
-            return f"{column} ({unit})"
-    return column
+    unit = display_unit(column) if isinstance(column, str) else None
+    if unit is None or "(" in column:
+        return column
+    return f"{column} ({unit})"
 
 
 def beside(your_run: Callable, knobs: dict, decimals: int | None = 3) -> pd.DataFrame:
