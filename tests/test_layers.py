@@ -340,3 +340,21 @@ def test_every_package_is_installed():
     found = {".".join(f.parent.relative_to(ROOT).parts) for f in PACKAGE.rglob("__init__.py")
              if not SKIP_DIRS & set(f.parts)}
     assert found == listed, {"not listed": sorted(found - listed), "gone": sorted(listed - found)}
+
+
+def test_printed_data_imports_no_computation():
+    """railvib/thesis/printed/ holds printed numbers as data: from the thesis
+    layer it imports only its own record type (and errata ids), so the
+    calibrations can read printed targets without importing a chapter."""
+    bad = {}
+    for f in sorted((PACKAGE / "thesis" / "printed").glob("*.py")):
+        imports = imported_modules(f.read_text(), _module_name(f), f.name == "__init__.py")
+        thesis = {m for m in imports if m.startswith("railvib.thesis")}
+        allowed = {m for m in thesis if m.startswith(("railvib.thesis.printed",
+                                                      "railvib.thesis.errata"))}
+        if thesis - allowed:
+            bad[f.name] = sorted(thesis - allowed)
+    assert not bad, bad
+    calib = imported_modules((PACKAGE / "thesis" / "calibrations.py").read_text(),
+                             "railvib.thesis.calibrations")
+    assert not {m for m in calib if m.split(".")[-1].startswith("ch") and "printed" not in m}

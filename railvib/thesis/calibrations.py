@@ -60,7 +60,7 @@ from ..actuators import placement
 from ..actuators.piezo import PiezoParams, with_gain_product
 from ..controllers import structural_damping as sd
 from ..params import VehicleParams, thesis_defaults
-from . import ch5, ch7
+from .printed import ch5 as printed_ch5, ch7 as printed_ch7
 
 __all__ = ["Calibration", "CONSTANTS", "FITTED", "fit", "thesis", "load_or_fit", "spacing_fit",
            "printed_candidates", "perturbed"]
@@ -86,7 +86,7 @@ FITTED = {
 
 
 def _printed(key: str):
-    for e in ch5.PUBLISHED + ch7.PUBLISHED:
+    for e in printed_ch5.PUBLISHED + printed_ch7.PUBLISHED:
         if e.key == key:
             return e
     raise KeyError(key)
@@ -97,7 +97,8 @@ def printed_candidates() -> tuple:
 
     The configurations of Fig. 5.14 are defined at these printed positions.
     """
-    return tuple(e.thesis for e in ch5.PUBLISHED if e.table == ch5.CANDIDATES_TABLE)
+    return tuple(e.thesis for e in printed_ch5.PUBLISHED
+                 if e.table == printed_ch5.CANDIDATES_TABLE)
 
 
 @dataclass(frozen=True)

@@ -22,15 +22,12 @@ import pandas as pd
 
 from .. import assess, model
 from ..params import VehicleParams, thesis_defaults
-from .printed import Published
+from .printed import MODEL_READINGS, Published
 from .rerun import THESIS_ROUGHNESS, THESIS_SPEED_KMH, operating_point
 
 _DEFAULTS = thesis_defaults()
 
 __all__ = ["PUBLISHED", "compute", "RMS_OUTPUTS"]
-
-#: Vehicle model readings every entry computed from the vehicle model relies on.
-MODEL_READINGS = ("E6", "E7", "E8", "E9")
 
 _EIG = "Section 4.6 eigenvalues"
 _MODES = [

@@ -16,7 +16,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Published", "decimals_of"]
+__all__ = ["Published", "decimals_of", "MODEL_READINGS"]
+
+#: The readings every entry computed with the vehicle model rests on (errata records).
+MODEL_READINGS = ("E6", "E7", "E8", "E9")
 
 
 @dataclass(frozen=True)
