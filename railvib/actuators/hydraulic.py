@@ -839,9 +839,10 @@ def disturbance_rejection(
     to ``ext_vel``; a square wave of displacement would need impulsive
     velocities. Sampling as in :func:`force_following`.
 
-    Each switch produces a force transient that the loop suppresses within
-    a few milliseconds, leaving a static force of about -40 N per m/s
-    (the finite loop gain against the oil-column and ram-damping forces).
+    Each switch produces a force transient that the loop suppresses quickly,
+    leaving a small static force proportional to the velocity (the finite
+    loop gain against the oil-column and ram-damping forces; chapter 5's
+    page shows both).
     """
     t, u, half = _square(n_periods, samples_per_period, frequency, amplitude, bipolar)
     T = closed_loop_actuator(hp, comp)

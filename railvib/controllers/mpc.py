@@ -654,8 +654,8 @@ class _ModalLoop:
 def simulate_fixed(sysd, F, p: VehicleParams, duration: float, seed: int = 0,
                    settle: float = 0.0) -> dict:
     """Fixed-gain loop u = F x on the seeded random track (ZOH model, exact at
-    the samples), from rest, by modal recursion of A + B2 F (~0.06 s per
-    100 s). Returns ``{"t", <outputs (8.40)>, <controls>}`` in SI, the
+    the samples), from rest, by modal recursion of A + B2 F (cheap: no
+    matrix exponential per step). Returns ``{"t", <outputs (8.40)>, <controls>}`` in SI, the
     samples after ``settle`` s."""
     pl = _as_plant(sysd)
     F, Acl = _check_gain(pl, F)
@@ -720,7 +720,8 @@ def simulate_mpc(lmi: MixedLMI, p: VehicleParams, duration: float, seed: int = 0
     From rest (x0 = 0, (8.53)) on the seeded random track: at the first
     nonzero state and then every ``every`` samples the LMI is re-solved at
     the current state, F(k) = Y Q^-1, and u(k) = F(k) x(k) is applied (held
-    between solves). ``every=1`` is the per-sample law (~0.7 s per sample).
+    between solves). ``every=1`` is the per-sample law (one LMI solve per
+    sample; ``benchmarks/bench_mpc.py`` times a solve).
     ``progress`` shows a tqdm bar (default: when more than 20 solves).
     """
     if not (isinstance(every, (int, np.integer)) and every >= 1):
