@@ -842,7 +842,7 @@ def disturbance_rejection(
     Each switch produces a force transient that the loop suppresses quickly,
     leaving a small static force proportional to the velocity (the finite
     loop gain against the oil-column and ram-damping forces; chapter 5's
-    page shows both).
+    page draws the response, Fig. 5.8).
     """
     t, u, half = _square(n_periods, samples_per_period, frequency, amplitude, bipolar)
     T = closed_loop_actuator(hp, comp)
