@@ -6,11 +6,12 @@ import pytest
 
 from railvib.params import thesis_defaults
 from railvib.thesis import ch7, errata, scorecard
+from railvib.thesis.leads import ch7 as leads7
 
 
 @pytest.fixture(scope="module")
 def rows(cal):
-    return ch7.hypothesis_rows(thesis_defaults(), cal)
+    return leads7.hypothesis_rows(thesis_defaults(), cal)
 
 
 def _rel(a, b):
@@ -22,7 +23,7 @@ def test_records_are_hypotheses_named_on_their_entries():
         assert errata.get(rid).kind == "hypothesis"
     named = {(r["table"], r["row"]) for r in scorecard.entries(chapters=[7])
              if "E7.6" in r["hypotheses"]}
-    assert named == set(ch7.MIXUPS)
+    assert named == set(leads7.MIXUPS)
 
 
 def test_configuration_mixups_reproduce_the_voltages(rows):
@@ -41,7 +42,7 @@ def test_stronger_skyhook_explains_the_deflection_shift(cal, rows):
     """E7.5: two skyhook gains fitted to Table 7.3's two deflections bring
     every Table 7.3 entry within 3.5 % except configuration 2's voltage."""
     p = thesis_defaults()
-    c_b, c_1 = ch7.fit_skyhook_to_deflections(p, cal)
+    c_b, c_1 = leads7.fit_skyhook_to_deflections(p, cal)
     assert c_b > ch7.K2_ALONE["sky"][1] and c_1 > ch7.K2_ALONE["sky"][2]
     t73 = [r for r in rows if r["table"] == "Table 7.3"]
     assert len(t73) == 38
@@ -59,8 +60,8 @@ def test_table_7_4_skyhook_row_keeps_the_printed_gains(cal):
     """The G + K_sky row of Table 7.4 is reproduced by the printed gains, not
     by the stronger ones: the combined runs and the K_sky run differ."""
     p = thesis_defaults()
-    c_b, c_1 = ch7.fit_skyhook_to_deflections(p, cal)
-    strong = ch7.skyhook_rms(p, cal, None, c_b, c_1)
+    c_b, c_1 = leads7.fit_skyhook_to_deflections(p, cal)
+    strong = leads7.skyhook_rms(p, cal, None, c_b, c_1)
     printed = {r["column"]: r for r in scorecard.entries(chapters=[7])
                if r["table"] == "Table 7.4" and r["row"] == "G + K_sky"}
     centre = printed["Vertical Acc. centre"]

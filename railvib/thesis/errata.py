@@ -152,13 +152,13 @@ RECORDS: tuple[Record, ...] = (
     _R("E7.5", "hypothesis", "Table 7.3: the deflections and forces of G + K_1 + K_sky "
        "are above those of G + K_sky, whereas K_1 leaves them unchanged everywhere else "
        "(and in the model). A stronger skyhook in the combined runs explains it: two gains "
-       "fitted after the fact to the two printed deflections (ch7.fit_skyhook_to_deflections) "
+       "fitted after the fact to the two printed deflections (leads.ch7.fit_skyhook_to_deflections) "
        "bring the table close, while Table 7.4's G + K_sky row keeps the printed gains",
        "the printed gains; the entries stay judged"),
     _R("E7.6", "hypothesis", "Tables 7.5 and 7.7: some combined runs look as if made with "
        "another configuration's K_1 tuning (found after the fact: Table 7.5 configuration 2 "
        "at configuration 3's damping, configuration 4 with configuration 3's weight, Table "
-       "7.7 with configuration 4's weight; ch7.MIXUPS)", "each configuration's own K_1; "
+       "7.7 with configuration 4's weight; leads.ch7.MIXUPS)", "each configuration's own K_1; "
        "the entries stay judged"),
     _R("E7.7", "hypothesis", "configuration 1: sensors at the centre and above the bogies, "
        "as the rows of (7.8) can be read, reproduce Table 7.2's and Table 7.3's "
