@@ -83,8 +83,9 @@ from pathlib import Path
 import control
 import numpy as np
 
-from .. import __version__, robustness
+from .. import __version__, robustness, signals
 from ..controllers.design import Design
+from ..model import TRACK_INPUTS
 from ..params import GRAVITY, VehicleParams, thesis_defaults
 from ..setup import Setup
 from ..studies import benchmark as study
@@ -93,7 +94,7 @@ from . import beyond, designs as registry
 __all__ = ["BenchmarkInputError", "VEHICLE_FIELDS", "DEFAULT_DRAWS", "read_vehicle",
            "load_controller", "setup_for", "robustness_setup", "ranges_for", "Inputs",
            "prepare", "Benchmark", "run", "document", "conditions", "rows", "format_rows",
-           "tables", "psd_figure", "speed_figure", "monte_carlo_figure", "figures", "write",
+           "tables", "signal_table", "specification", "psd_figure", "speed_figure", "monte_carlo_figure", "figures", "write",
            "main"]
 
 
@@ -166,7 +167,7 @@ def read_vehicle(path) -> VehicleParams:
             hint = (f"did you mean {', '.join(near)}?" if near else
                     f"the fields are {', '.join(VEHICLE_FIELDS)}")
             raise BenchmarkInputError(
-                f"{_where(path, line)}: unknown vehicle field {key!r} ({hint}; the names are "
+                f"{_where(path, line)}: unknown vehicle field {key!r}; {hint} (the names are "
                 "those of railvib.params.VehicleParams)")
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             kind = "a table" if isinstance(value, dict) else type(value).__name__
@@ -176,7 +177,7 @@ def read_vehicle(path) -> VehicleParams:
     try:
         return dataclasses.replace(thesis_defaults(), **data)
     except ValueError as exc:
-        named = [k for k in data if re.match(rf"\W*{re.escape(k)}\b", str(exc))]
+        named = [k for k in data if re.search(rf"\b{re.escape(k)}\b", str(exc))]
         line = _key_line(text, named[0]) if named else None
         raise BenchmarkInputError(f"{_where(path, line)}: {exc}") from None
 
@@ -240,23 +241,29 @@ def load_controller(path, setup: Setup) -> Design:
     spec = importlib.util.spec_from_file_location(
         f"railvib_benchmark_controller_{next(_counter)}", path)
     module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module       # dataclasses and pickling look modules up there
+    sys.path.insert(0, str(path.parent))  # helper modules beside the file import
     try:
-        spec.loader.exec_module(module)
-    except SyntaxError as exc:
-        raise BenchmarkInputError(f"{_where(path, exc.lineno)}: syntax error: {exc.msg}") \
-            from None
-    except (Exception, SystemExit) as exc:
-        raise _raised(exc, path, "loading the file raised") from None
-    fn = getattr(module, "controller", None)
-    if not callable(fn):
-        raise BenchmarkInputError(f"{path}: the file defines no function controller(setup)")
-    try:
-        if hasattr(fn, "__code__"):
-            result, line = _call_and_find_return(fn, setup)
-        else:
-            result, line = fn(setup), None
-    except (Exception, SystemExit) as exc:
-        raise _raised(exc, path, "controller(setup) raised") from None
+        try:
+            spec.loader.exec_module(module)
+        except SyntaxError as exc:
+            raise BenchmarkInputError(f"{_where(path, exc.lineno)}: syntax error: {exc.msg}") \
+                from None
+        except (Exception, SystemExit) as exc:
+            raise _raised(exc, path, "loading the file raised") from None
+        fn = getattr(module, "controller", None)
+        if not callable(fn):
+            raise BenchmarkInputError(f"{path}: the file defines no function "
+                                      "controller(setup)")
+        try:
+            if hasattr(fn, "__code__"):
+                result, line = _call_and_find_return(fn, setup)
+            else:
+                result, line = fn(setup), None
+        except (Exception, SystemExit) as exc:
+            raise _raised(exc, path, "controller(setup) raised") from None
+    finally:
+        sys.path.remove(str(path.parent))
     line = line or getattr(getattr(fn, "__code__", None), "co_firstlineno", None)
     where = _where(path, line)
     if isinstance(result, control.StateSpace):
@@ -344,6 +351,8 @@ def _names(selection) -> tuple:
         selection = [s.strip() for s in selection.split(",") if s.strip()]
         if selection == ["none"]:
             return ()
+        if selection == ["all"]:
+            return tuple(registry.REGISTRY)
     bad = [n for n in selection if n not in registry.REGISTRY]
     if bad:
         hints = "; ".join(f"{n!r}" + (f" (did you mean {', '.join(h)}?)" if (
@@ -365,8 +374,8 @@ def prepare(vehicle_file=None, controller_files=(), names=None) -> Inputs:
         Controller files (:func:`load_controller`),
         each called with the setup of the vehicle.
     names : str or sequence of str, optional
-        The registry's designs to assess: all by default, a comma-separated
-        string or a sequence of names, ``"none"`` for none.
+        The registry's designs to assess: all by default (or ``"all"``), a
+        comma-separated string or a sequence of names, ``"none"`` for none.
 
     Raises
     ------
@@ -436,7 +445,7 @@ def run(inputs: Inputs, draws: int = DEFAULT_DRAWS, seed: int = 0,
     total = len(inputs.names) * (per + 1) + len(inputs.user) * per
     bar = None
     if progress:
-        from tqdm.auto import tqdm
+        from tqdm import tqdm
         bar = tqdm(total=total, desc="benchmark", unit="step", file=sys.stderr,
                    dynamic_ncols=True)
 
@@ -499,7 +508,9 @@ def document(bench: Benchmark) -> dict:
 # ---------------------------------------------------------------- display
 
 def _pct_g(x) -> str:
-    return "-" if x is None or not math.isfinite(x) else f"{100 * x / GRAVITY:.3f}"
+    """An acceleration (m/s^2) in %g."""
+    return "-" if x is None or not math.isfinite(x) else \
+        f"{x * signals.display_factor('acc'):.3f}"
 
 
 def _num(x, fmt=".3f") -> str:
@@ -550,6 +561,71 @@ def conditions(bench: Benchmark) -> list[str]:
     else:
         lines.append("Monte Carlo: none (--draws 0)")
     return lines
+
+
+def signal_table(setup: Setup) -> list[dict]:
+    """The signals a controller may read and drive in ``setup``, one row per
+    signal: ``signal``, ``kind`` (what a controller does with it), ``unit``
+    (SI, :func:`railvib.signals.unit`) and ``what`` (where on the vehicle)."""
+    p, cfg = setup.vehicle, setup.configuration
+    G = setup.plant()
+    where = {"acc_L": f"body acceleration above the front bogie (x = {p.front_position:g} m)",
+             "acc_C": f"body acceleration at the centre (x = {p.centre_position:g} m)",
+             "acc_R": f"body acceleration above the rear bogie (x = {p.rear_position:g} m)",
+             "defl_L": "front secondary suspension deflection (extension positive)",
+             "defl_R": "rear secondary suspension deflection (extension positive)",
+             "u_L": "front secondary suspension actuator force (up on the body)",
+             "u_R": "rear secondary suspension actuator force (up on the body)",
+             "w_front": "track velocity under the front wheelset (the disturbance)",
+             "w_rear": "track velocity under the rear wheelset (the front one, delayed)"}
+    for i, x in enumerate(cfg.sensors if cfg else (), 1):
+        where[f"s_{i}"] = f"piezo patch sensor voltage at x = {x:.3f} m"
+    for i, x in enumerate(cfg.actuators if cfg else (), 1):
+        where[f"V_{i}"] = f"piezo stack actuator voltage at x = {x:.3f} m"
+    out = [{"signal": s, "kind": "read (plant output)", "unit": signals.unit(s),
+            "what": where.get(s, "")} for s in G.output_labels]
+    out += [{"signal": s, "kind": "not a controller's (track input)" if s in TRACK_INPUTS
+             else "drive (actuator input)", "unit": signals.unit(s), "what": where.get(s, "")}
+            for s in G.input_labels]
+    return out
+
+
+def specification(setup: Setup | None = None, draws: int = DEFAULT_DRAWS,
+                  seed: int = 0) -> list[str]:
+    """Lines stating what the benchmark measures on ``setup`` (the thesis's
+    by default) with ``draws`` Monte Carlo vehicles: the operating point and
+    track, the limits, the speed sweep, the spillover models, the Monte
+    Carlo and the ranking, every number taken from the objects that fix it."""
+    setup = setup or setup_for()
+    p, lim = setup.vehicle, setup.limits
+    r, rob = ranges_for(p), robustness_setup(setup)
+    lo, hi = study.SPEEDS_KMH[0], study.SPEEDS_KMH[-1]
+    step = study.SPEEDS_KMH[1] - study.SPEEDS_KMH[0]
+    f = study.FREQUENCIES
+    return [
+        f"track: random, velocity spectrum flat at (2 pi)^2 Omega_v v with Omega_v = "
+        f"{p.track_roughness:g} m, at v = {p.speed:.4g} m/s ({p.speed * 3.6:.4g} km/h); the "
+        f"rear wheelset's input is the front one's {p.delay:.4g} s later "
+        f"(bogie_spacing / speed)",
+        f"plant: the flexible body with {setup.n_modes} bending modes, "
+        f"{setup.plant().nstates} states, {setup.actuator} actuators",
+        f"limits: force {lim.force:g} N, voltage {lim.voltage:g} V, deflection "
+        f"{lim.deflection:g} m (share of time beyond each, for a Gaussian signal of the "
+        "loop's RMS)",
+        f"comfort: at {', '.join(study.POSITIONS)}: Wb-weighted RMS (EN 12299), N_MV,z and "
+        "its class, Sperling's Wz and its class",
+        f"PSD of acc_C: {len(f)} frequencies from {f[0]:g} to {f[-1]:g} Hz",
+        f"speed sweep: {lo:g} to {hi:g} km/h in steps of {step:g} km/h, the designs kept as "
+        "made at the vehicle's speed, the roughness unchanged",
+        f"spillover: the designs closed around the body with "
+        f"{', '.join(map(str, study.SPILLOVER_MODES))} bending modes",
+        f"Monte Carlo: {draws} vehicles per design (seed {seed}; the same vehicles for every "
+        f"design), body mass {r.mass[0]:g}-{r.mass[1]:g} kg, first bending frequency "
+        f"±{100 * r.bending:g} %, modal damping {r.damping[0]:g}-{r.damping[1]:g}, each "
+        f"suspension element ±{100 * r.suspension:g} %, suspension forces behind a "
+        f"first-order lag of corner {rob.lag_corner:g} rad/s times a factor drawn "
+        f"log-uniformly within {r.actuator:g} either way",
+        "ranking: by N_MV,z at acc_C, lower is better; unstable loops last"]
 
 
 def rows(bench: Benchmark) -> tuple[list[dict], list[dict]]:
@@ -732,8 +808,9 @@ def monte_carlo_figure(bench: Benchmark):
         ax.set(ylabel=label)
     axs[0].set_yscale("log")
     _plain_log_ticks(axs[0])
-    fig.suptitle(f"Monte Carlo: {bench.draws} vehicles (seed {bench.seed}), stable draws; "
-                 "* yours\n" + _title(bench), fontsize=9)
+    yours = "; * yours" if bench.inputs.user else ""
+    fig.suptitle(f"Monte Carlo: {bench.draws} vehicles (seed {bench.seed}), stable draws"
+                 f"{yours}\n" + _title(bench), fontsize=9)
     return fig
 
 
