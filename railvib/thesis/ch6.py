@@ -50,7 +50,8 @@ from ..model import vehicle
 from ..params import VehicleParams
 from . import ch4, ch5
 from .rerun import THESIS_ROUGHNESS, THESIS_SPEED_KMH, operating_point
-from .ch4 import MODEL_READINGS, RIGID_REPRINTED_OTHERWISE, RMS_OUTPUTS
+from .printed import MODEL_READINGS
+from .printed.ch4 import RIGID_REPRINTED_OTHERWISE, RMS_OUTPUTS
 from .printed import Published
 
 __all__ = ["PUBLISHED", "compute", "controller", "ACTUATOR_TABLES", "LagCandidate",

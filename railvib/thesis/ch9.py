@@ -24,33 +24,15 @@ from functools import lru_cache
 from .. import assess, model
 from ..params import VehicleParams
 from . import ch7, ch8
-from .printed import Published
+from .printed.ch9 import PUBLISHED, STRATEGIES
 from .rerun import THESIS_ROUGHNESS, THESIS_SPEED_KMH, operating_point
 
 __all__ = ["PUBLISHED", "compute", "STRATEGIES", "strategy_accelerations", "improvement",
            "your_run"]
 
-_T91 = "Table 9.1"
-_OUTPUTS = (("Center (%)", "acc_C"), ("Left (%)", "acc_L"), ("Right (%)", "acc_R"))
-
-#: Printed rows (strategy label, (centre, left, right) in per cent).
-STRATEGIES = {
-    "D_1": (51.97, 51.32, 61.07),
-    "D_2": (87.83, 82.89, 85.33),
-    "H_2 cons. weights": (88.16, 83.55, 85.87),
-    "H_2 dyn. weights": (85.20, 78.62, 82.13),
-    "H_inf": (81.25, 77.96, 83.47),
-    "MPC": (85.20, 77.30, 81.60),
-}
-
 #: Chapter-8 table behind each centralized strategy (its "with piezo" row).
 _CENTRALIZED = {"H_2 cons. weights": "8.1", "H_2 dyn. weights": "8.2", "H_inf": "8.3",
                 "MPC": "8.4"}
-
-PUBLISHED: list[Published] = [
-    Published(_T91, row, column, value, "%", 2, ("improvement", row, out), 9, derived=True)
-    for row, values in STRATEGIES.items()
-    for (column, out), value in zip(_OUTPUTS, values)]
 
 
 @lru_cache(maxsize=None)
