@@ -247,3 +247,25 @@ def test_rank_and_json_of_nan():
     assert study.rank({"pump": bad, "passive": ok}) == ["passive", "pump"]
     assert math.isnan(bad.metrics["rms"]["acc_C"]) and bad.as_json()["rms"]["acc_C"] is None
     assert json.dumps(bad.as_json(), allow_nan=False)
+
+
+def test_a_thesis_design_that_fails_for_the_vehicle_is_reported(capsys):
+    from railvib.thesis import designs
+    designs.register("broken", lambda setup: 1 / 0)
+    try:
+        bench = benchmark.run(benchmark.prepare(names="passive,broken"), draws=0)
+    finally:
+        del designs.REGISTRY["broken"]
+        designs.design.cache_clear()
+    assert list(bench.results) == ["passive"]
+    assert bench.failed == {"broken": "ZeroDivisionError: division by zero"}
+    assert "broken: not assessed, its design failed for this vehicle" in benchmark.tables(bench)
+    assert benchmark.document(bench)["benchmark"]["failed"] == bench.failed
+
+
+def test_monte_carlo_mass_range_follows_the_vehicle():
+    thesis = benchmark.ranges_for(thesis_defaults())
+    assert thesis == __import__("railvib").robustness.Ranges()     # the thesis's, exactly
+    heavy = benchmark.ranges_for(benchmark.read_vehicle(VEHICLE))
+    assert heavy.mass[0] == 45000.0
+    assert heavy.mass[1] / heavy.mass[0] == pytest.approx(thesis.mass[1] / thesis.mass[0])

@@ -407,7 +407,7 @@ class Benchmark:
     """A finished run: its inputs, options and ``{name: Assessment}``
     (registry designs first, then the user's); ``failed`` holds
     ``{name: message}`` for registry designs that could not be made for
-    the vehicle."""
+    the vehicle, ``labels`` ``{name: label}`` of the registry's designs."""
 
     inputs: Inputs
     draws: int
@@ -416,6 +416,7 @@ class Benchmark:
     ranges: robustness.Ranges
     results: dict
     failed: dict
+    labels: dict = field(default_factory=dict)
 
     @property
     def ranking(self) -> list:
@@ -470,7 +471,8 @@ def run(inputs: Inputs, draws: int = DEFAULT_DRAWS, seed: int = 0,
     finally:
         if bar is not None:
             bar.close()
-    return Benchmark(inputs, draws, seed, rob, ranges, results, failed)
+    return Benchmark(inputs, draws, seed, rob, ranges, results, failed,
+                     registry.labels(inputs.names))
 
 
 def document(bench: Benchmark) -> dict:
@@ -481,7 +483,7 @@ def document(bench: Benchmark) -> dict:
     ``source`` (``"thesis"`` or the controller file) and ``label``."""
     inp, s = bench.inputs, bench.inputs.setup
     cfg = s.configuration
-    labels = registry.labels(inp.names)
+    labels = bench.labels
     out = {"benchmark": {"railvib": __version__, "ranked_by": "comfort.acc_C.N_MV_z",
                          "ranking": bench.ranking, "vehicle_file": inp.vehicle_file,
                          "failed": bench.failed},
