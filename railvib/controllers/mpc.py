@@ -441,6 +441,41 @@ class MixedLMI:
         if not self.problem.is_dcp(dpp=True):
             raise RuntimeError("mixed LMI problem is not DPP")
 
+    @property
+    def scaling(self) -> tuple:
+        """``(T, Ti, Su)``: the state scaling ``x = T x_s`` (``Ti`` its inverse,
+        from ``Ts P_inf``) and the input scaling ``u = Su u_s`` the LMI is
+        posed in (module doc, "Numerics"). For problems built on this one
+        (:class:`railvib.controllers.mpc_constrained.ConstrainedLMI`)."""
+        return self._T, self._Ti, self._Su
+
+    def lmi_850(self, Qs, Ys, a, lib=None, h=None):
+        """The delta-form of (8.50) in scaled variables, as a block matrix.
+
+        Parameters
+        ----------
+        Qs, Ys : cvxpy expressions or ndarrays
+            Q and Y in the scaled states and inputs of :attr:`scaling`.
+        a : cvxpy expression or float
+            alpha^2 (thesis form) or 1.
+        lib : module, optional
+            ``cvxpy`` to build the constraint; None evaluates it with numpy.
+        h : optional
+            Factor of the gamma^2 block on its own (default ``a``); the
+            constrained problem relaxes gamma^2 through it.
+
+        Returns
+        -------
+        cvxpy expression or ndarray
+            The matrix that (8.50) requires to be negative definite.
+        """
+        return self._lmi_850(Qs, Ys, a, lib, h)
+
+    def normalisation(self, x0) -> float:
+        """The normalisation ``c`` of the module doc for the state ``x0`` (SI):
+        ``1 / sqrt(x0' P_inf x0 + gamma^2 wbar^2)``."""
+        return self._scale(x0)
+
     # -- the delta-form (8.50), usable with cvxpy expressions or numpy arrays;
     # h scales the gamma^2 block on its own (default a; the constrained
     # problem of railvib.controllers.mpc_constrained relaxes gamma^2 through it)

@@ -400,7 +400,7 @@ class ConstrainedLMI:
         self._Cy = pl.C[y_idx]
         self._Dy = pl.D1u[y_idx]
         # scaled matrices of the base problem (mpc module doc, "Numerics")
-        T, Ti, Su = base._T, base._Ti, base._Su
+        T, Ti, Su = base.scaling
         self._T, self._Ti, self._Su = T, Ti, Su
         self._su = np.diag(Su).copy()
         self._Cys = self._Cy @ T
@@ -455,7 +455,7 @@ class ConstrainedLMI:
     # -- (8.50) in delta form with the (2,2) block -h gamma^2 I (the base problem's
     # own block builder: gamma^2 is the base's, h relaxes it)
     def _lmi(self, Qs, Ys, a, h, lib=None):
-        return self.base._lmi_850(Qs, Ys, a, lib, h=h)
+        return self.base.lmi_850(Qs, Ys, a, lib, h=h)
 
     def _check_state(self, x0):
         x0 = np.asarray(x0, float).reshape(-1)
@@ -508,7 +508,7 @@ class ConstrainedLMI:
         x0 = self._check_state(x0)
         if self.nested != (Q_outer is not None):
             raise ValueError("Q_outer is required exactly when the problem is nested")
-        c = self.base._scale(x0)
+        c = self.base.normalisation(x0)
         Ts = self.Ts
         self._x0.value = c * (self._Ti @ x0) / math.sqrt(Ts)
         self._gw.value = c * math.sqrt(self.gamma2) * self.base.wbar
