@@ -195,3 +195,18 @@ def test_bad_arguments(lmi, bounds, qp):
         cmp.simulate_law(cmp.PassiveLaw(lmi.nu), lmi, None, -1.0)
     assert qp.n_simple == lmi.nu + len(bounds.outputs)
     assert qp.W_rear.shape == (qp.A.shape[0], sum(qp.blocks))
+
+
+def test_qp_law_as_a_design(p, cal):
+    """The QP law is a sampled Design: its law is the QP, its gain the law's
+    linearisation F_inf, which the one loop builder closes."""
+    from railvib.controllers import mpc, mpc_constrained as mc, mpc_qp
+    from railvib.controllers.design import close, is_stable
+    sysd = mpc.discrete_model(p, cal.piezo(), cal.configuration(3), mpc.TS, True, 2)
+    lmi = mpc.MixedLMI(sysd)
+    d = mpc_qp.qp_design(lmi, mc.constraint_bounds(lmi))
+    assert isinstance(d.law, mpc_qp.QPMPC) and d.sample_time == mpc.TS
+    np.testing.assert_array_equal(d.gain, lmi.F_inf)
+    x = 1e-8 * np.ones(lmi.n)               # far inside every bound
+    np.testing.assert_allclose(d.law(x), lmi.F_inf @ x, rtol=1e-6, atol=1e-9)
+    assert is_stable(close(sysd, d))

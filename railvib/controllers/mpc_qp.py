@@ -102,11 +102,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .design import Design, state_feedback
 from .mpc import MPC_OUTPUTS, MixedLMI
 
 __all__ = ["SOLVERS", "DEFAULT_BLOCKS", "DEFAULT_MARGIN", "game_cost", "CondensedQP",
            "condense", "default_points", "RearPreview", "QPMPC", "qp_mpc",
-           "finite_horizon_gain"]
+           "finite_horizon_gain", "qp_design"]
 
 #: QP solvers :class:`QPMPC` can use (each imported only when asked for).
 SOLVERS = ("daqp", "osqp", "piqp", "proxqp")
@@ -669,3 +670,18 @@ def qp_mpc(lmi: MixedLMI, bounds, solver: str = "daqp", margin: float = DEFAULT_
     preview = (None if preview_delay is None
                else RearPreview(lmi, preview_delay, qp.W_rear.shape[1]))
     return QPMPC(qp, solver, name=name, sample_time=lmi.Ts, preview=preview)
+
+
+def qp_design(lmi: MixedLMI, bounds, name: str = "QP MPC", **kwargs) -> Design:
+    """The QP law of :func:`qp_mpc` as a sampled :class:`~railvib.controllers.design.Design`.
+
+    ``law`` is the :class:`QPMPC` (what a sampled simulation applies, e.g.
+    :func:`railvib.controllers.mpc_compare.simulate_law`); ``gain`` is its
+    linearisation ``F_inf`` (the law where no bound is near), which the
+    linear studies close. Keyword arguments go to :func:`qp_mpc`.
+    """
+    law = qp_mpc(lmi, bounds, name=name, **kwargs)
+    return state_feedback(name, np.asarray(lmi.F_inf, float), tuple(lmi.plant.inputs),
+                          sample_time=lmi.Ts, law=law, bounds=bounds,
+                          solver=kwargs.get("solver", "daqp"))
+
