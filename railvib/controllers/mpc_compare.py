@@ -105,7 +105,7 @@ class LawRecord:
     (N, n_u) of the inputs the law asked for; step_seconds : array (N,) wall
     time of each call; solve_seconds : array of the solving calls' times
     (the online law; otherwise equal to ``step_seconds``); u_max : (n_u,)
-    the input bounds; inputs : input names.
+    the input bounds; inputs : input names; states : array (N, n) of x(k).
     """
 
     law: str
@@ -116,11 +116,17 @@ class LawRecord:
     solve_seconds: np.ndarray
     u_max: np.ndarray
     inputs: tuple
+    states: np.ndarray | None = None
 
 
 def simulate_law(law, lmi: MixedLMI, p: VehicleParams, duration: float, seed: int = 0,
                  u_max=None) -> LawRecord:
-    """Run a law on the seeded random track from rest.
+    """Run a law on the seeded random track from rest: the one sampled simulator.
+
+    ``x(k+1) = A x + B_2 u(k) + B_1 w(k)`` with ``u(k) = law(x(k))`` on the
+    zero-order-hold model of ``lmi`` (exact at the samples); any law object
+    works (clipped gains, ellipsoids, the QP, the online LMI, a
+    :class:`~railvib.controllers.design.Design`'s ``law``).
 
     Parameters
     ----------
@@ -173,7 +179,7 @@ def simulate_law(law, lmi: MixedLMI, p: VehicleParams, duration: float, seed: in
     sig.update({nm: U[:, i] for i, nm in enumerate(pl.inputs)})
     solves = np.asarray(getattr(law, "solve_seconds", T), float)
     return LawRecord(getattr(law, "name", type(law).__name__), t, sig, D, T,
-                     solves if solves.size else T, u_max, tuple(pl.inputs))
+                     solves if solves.size else T, u_max, tuple(pl.inputs), X)
 
 
 def wb_rms(acc, sample_time: float, weighting: str = "Wb") -> float:

@@ -186,7 +186,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..params import VehicleParams
-from ..track import random_track
 from .mpc import (MPC_OUTPUTS, GAMMA2, LMIError, MixedLMI, MPCStep, delayed_covariance,
                   _SOLVER_OPTS)
 
@@ -1030,38 +1029,17 @@ def simulate_constrained(law, lmi: MixedLMI, p: VehicleParams, duration: float,
 
     See Also
     --------
-    railvib.controllers.mpc_compare.simulate_law : the same loop with
-    per-step timing, for the comparison tables.
+    railvib.controllers.mpc_compare.simulate_law : the simulator this
+    runs (with per-step timing, for the comparison tables).
     """
-    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
-        raise ValueError(f"duration must be positive, got {duration!r}")
+    from .mpc_compare import simulate_law
     if isinstance(law, ConstrainedLMI):
         law = OnlineLMILaw(law, 1)
-    pl = lmi.plant
-    t, wf, wr, _ = random_track(p, duration, pl.Ts, seed)
-    N, n, nu = t.size, pl.A.shape[0], pl.B2.shape[1]
-    A, B2 = pl.A, pl.B2
-    BW = np.vstack([wf, wr]).T @ pl.B1.T
-    X = np.empty((N, n))
-    U = np.empty((N, nu))
-    D = np.empty((N, nu))
-    x = np.zeros(n)
-    if hasattr(law, "reset"):
-        law.reset()
-    for k in range(N):
-        X[k] = x
-        u = np.asarray(law(x), float)
-        U[k] = u
-        D[k] = getattr(law, "demand", u)
-        x = A @ x + B2 @ u + BW[k]
+    rec = simulate_law(law, lmi, p, duration, seed)
     u_max = np.asarray(constraint_bounds(lmi).u_max)
-    over = int(np.sum(np.any(np.abs(D) > u_max * (1 + 1e-9), axis=1)))
-    Yv = X @ pl.C.T + U @ pl.D1u.T
-    sig = {nm: Yv[:, i] for i, nm in enumerate(MPC_OUTPUTS)}
-    sig.update({nm: U[:, i] for i, nm in enumerate(pl.inputs)})
-    label = name or getattr(law, "name", type(law).__name__)
-    return TrackRun(t, sig, X if keep_states else None, label, over,
-                    list(getattr(law, "steps", [])))
+    over = int(np.sum(np.any(np.abs(rec.demand) > u_max * (1 + 1e-9), axis=1)))
+    return TrackRun(rec.t, rec.signals, rec.states if keep_states else None,
+                    name or rec.law, over, list(getattr(law, "steps", [])))
 
 
 def violations(run, bounds: Bounds, rtol: float = 1e-9) -> dict:
