@@ -7,10 +7,10 @@ from .thesis import cli
 
 
 def _benchmark(argv) -> int:
-    # The benchmark's matrices are small (tens of states): OpenBLAS's threads
-    # only add overhead there, and a great deal on a loaded machine
-    # (benchmarks/bench_benchmark.py times both). One thread unless the user
-    # chose otherwise; this must precede the first import of numpy.
+    # The benchmark's matrices are small (tens of states): BLAS threads only
+    # add overhead there, the more so on a loaded machine
+    # (benchmarks/bench_benchmark.py times both). One thread unless the
+    # environment says otherwise; this must precede the first import of numpy.
     if "numpy" not in sys.modules:
         for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
             os.environ.setdefault(var, "1")

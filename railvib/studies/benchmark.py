@@ -27,10 +27,10 @@ of the loop under the random track (:func:`railvib.assess.rms`):
   (:func:`railvib.assess.psd`);
 * the **speed sweep**: the design, kept as made at the setup's speed, closed
   at each speed of ``speeds_kmh`` with the same track roughness
-  (:func:`railvib.studies.speed_sweep`);
+  (:func:`railvib.studies.speed.speed_sweep`);
 * **spillover**: the design closed around the body with more bending modes
-  (:func:`railvib.studies.spillover`);
-* **robustness**: the Monte Carlo of :func:`railvib.studies.monte_carlo`
+  (:func:`railvib.studies.modes.spillover`);
+* **robustness**: the Monte Carlo of :func:`railvib.studies.robust.monte_carlo`
   (drawn vehicles and actuator bandwidths, the same draws for every design
   of one seed), summarised by :func:`railvib.robustness.summary`; it takes
   strictly proper controller blocks only (no feedthrough), and records why
@@ -39,7 +39,7 @@ of the loop under the random track (:func:`railvib.assess.rms`):
 Speed sweep, spillover and Monte Carlo measure the centre acceleration.
 Everything is returned in SI units; NaN where a loop is unstable (None in
 :meth:`Assessment.as_json`). The module imports nothing from
-:mod:`railvib.thesis`: which designs, vehicle, actuators and perturbation
+``railvib.thesis``: which designs, vehicle, actuators and perturbation
 ranges are the caller's (the command ``python -m railvib benchmark``,
 :mod:`railvib.thesis.benchmark`).
 
@@ -106,7 +106,8 @@ def check(setup: Setup, design: Design) -> list[str]:
 
     A design must read plant outputs and drive control inputs of the
     setup's plant (never the track inputs), be continuous (the covariance is
-    that of a continuous loop; :meth:`Design.continuous` applies a sampled
+    that of a continuous loop;
+    :meth:`railvib.controllers.design.Design.continuous` applies a sampled
     gain continuously), and its gain may not have more columns than the
     plant has states.
     """
@@ -210,7 +211,7 @@ _NAN_ROW = {"rms": math.nan, "Wb": math.nan, "N_MV_z": math.nan, "Wz": math.nan}
 
 
 def _si_row(row: dict) -> dict:
-    """A row of :func:`railvib.studies.comfort_row` with the RMS in m/s^2."""
+    """A row of :func:`railvib.studies.common.comfort_row` with the RMS in m/s^2."""
     return {"stable": bool(row["stable"]), "rms": row["rms_%g"] * GRAVITY / 100,
             "Wb": row["Wb"], "N_MV_z": row["N_MV_z"], "Wz": row["Wz"]}
 

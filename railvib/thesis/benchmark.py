@@ -29,14 +29,14 @@ command then exits with status 2 having written nothing.
 
 The vehicle file
 ----------------
-TOML (read with :mod:`tomllib`): any subset of the fields of
+TOML (read with the standard library's ``tomllib``): any subset of the fields of
 :class:`~railvib.params.VehicleParams`, by name, at the top level, in SI
 units; the other fields keep the thesis's values::
 
     body_mass = 45000.0          # kg
     speed = 69.444               # m/s (250 km/h)
 
-An unknown name is refused with the nearest valid ones (:mod:`difflib`); a
+An unknown name is refused with the nearest valid ones (``difflib``); a
 value that is not a number is refused naming the field; a number the
 vehicle refuses gets :class:`~railvib.params.VehicleParams`'s own message,
 naming the field.
@@ -94,8 +94,8 @@ from . import beyond, designs as registry
 __all__ = ["BenchmarkInputError", "VEHICLE_FIELDS", "DEFAULT_DRAWS", "read_vehicle",
            "load_controller", "setup_for", "robustness_setup", "ranges_for", "Inputs",
            "prepare", "Benchmark", "run", "document", "conditions", "rows", "format_rows",
-           "tables", "signal_table", "specification", "psd_figure", "speed_figure", "monte_carlo_figure", "figures", "write",
-           "main"]
+           "tables", "signal_table", "specification", "psd_figure", "speed_figure",
+           "monte_carlo_figure", "figures", "write", "main"]
 
 
 # ===================================================================== input files
