@@ -907,8 +907,8 @@ def _parser() -> argparse.ArgumentParser:
                     help="a TOML file of VehicleParams fields in SI units (the rest: the "
                          "thesis's)")
     ap.add_argument("--designs", metavar="NAMES",
-                    help="comma-separated designs of the thesis's registry to include "
-                         f"(default: all, {', '.join(registry.REGISTRY)}; 'none' for none)")
+                    help="comma-separated designs of the thesis's registry to include, "
+                         f"of {', '.join(registry.REGISTRY)} (default: all; 'none' for none)")
     ap.add_argument("--draws", type=int, default=DEFAULT_DRAWS, metavar="N",
                     help=f"Monte Carlo vehicles per design (default {DEFAULT_DRAWS}; 0: none)")
     ap.add_argument("--seed", type=int, default=0, help="seed of the Monte Carlo draws")
