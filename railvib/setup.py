@@ -34,32 +34,42 @@ import control
 from . import model
 from .params import VehicleParams, thesis_defaults
 
-__all__ = ["Setup", "Limits", "ACTUATORS"]
+__all__ = ["Setup", "Limits", "ACTUATORS", "DEFLECTION_RMS_LIMIT", "DEFLECTION_PEAK_FACTOR"]
 
 #: Actuator models of the suspension forces (:func:`railvib.controllers.design.close`).
 ACTUATORS = ("ideal", "lag", "hydraulic")
+#: Section 6.2.2's deflection constraint, "deflection <= 12 mm" (m), which the
+#: thesis's tables meet as an RMS value.
+DEFLECTION_RMS_LIMIT = 12e-3
+#: The per-sample working space as a multiple of :data:`DEFLECTION_RMS_LIMIT`
+#: (a choice: a Gaussian deflection at the RMS limit passes three times it in
+#: 0.27 % of the samples; chapter 8 shows that 12 mm per sample is passed on
+#: the thesis's own track by every law, passive included).
+DEFLECTION_PEAK_FACTOR = 3.0
 
 
 @dataclass(frozen=True)
 class Limits:
-    """What the actuators and the suspension may do (SI).
+    """What the actuators and the suspension may do at any instant (SI).
 
     Parameters
     ----------
     force : float
         Largest force of one suspension actuator (N): 4 kN, the physical
-        constraint the thesis tunes its LQG weights to (section 6.2.2).
+        constraint the thesis tunes its LQG weights to (section 6.2.2), read
+        as the force the actuator can deliver.
     voltage : float
         Largest voltage of one piezo stack actuator (V): the 1000 V range of
         section 7.3.
     deflection : float
-        Largest secondary suspension deflection (m): 12 mm, section 6.2.2's
-        other physical constraint.
+        Largest secondary suspension deflection (m): section 6.2.2's other
+        constraint, 12 mm, read as an RMS limit, times
+        :data:`DEFLECTION_PEAK_FACTOR` (36 mm).
     """
 
     force: float = 4e3
     voltage: float = 1e3
-    deflection: float = 12e-3
+    deflection: float = DEFLECTION_PEAK_FACTOR * DEFLECTION_RMS_LIMIT
 
     def __post_init__(self):
         for name in ("force", "voltage", "deflection"):

@@ -57,7 +57,8 @@ def test_json_carries_every_field_in_si(run_examples):
     # derived from the vehicle: the piezo sensor at the centre of this body, the mass range
     assert doc["setup"]["configuration"]["sensors"][0] == pytest.approx(26.4 / 2, abs=1e-6)
     assert doc["monte_carlo"]["ranges"]["mass"][0] == 45000.0
-    assert doc["setup"]["limits"] == {"force": 4e3, "voltage": 1e3, "deflection": 12e-3}
+    assert doc["setup"]["limits"] == {"force": 4e3, "voltage": 1e3,
+                                      "deflection": pytest.approx(36e-3)}
     assert list(doc["designs"]) == ["passive", "K_sky", "skyhook+PPF"]
     for name, d in doc["designs"].items():
         assert d["stable"] is True, name

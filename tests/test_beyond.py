@@ -165,7 +165,7 @@ FORCE_LIMIT = 4e3      # N, section 6.2.2's "control force <= 4 kN"
 
 def test_setup_limits_are_the_thesis_constraints(setup):
     assert setup.limits.force == FORCE_LIMIT and setup.limits.voltage == 1e3
-    assert setup.limits.deflection == 12e-3
+    assert setup.limits.deflection == pytest.approx(3 * 12e-3)
 
 
 def test_commanded_loop_is_the_linear_loop(p, cal, setup, lqg_loop):

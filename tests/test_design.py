@@ -202,7 +202,7 @@ def test_setup_is_frozen_hashable_and_changes_by_name(p):
     with pytest.raises(ValueError, match="Limits.force"):
         Limits(force=-4e3)
     assert s.limits.of("u_L") == 4e3 and s.limits.of("V_2") == 1e3
-    assert s.limits.of("defl_R") == 12e-3
+    assert s.limits.of("defl_R") == pytest.approx(3 * 12e-3)   # 12 mm read as an RMS limit
 
 
 def test_setup_plant_carries_its_piezo_elements(p, cal):

@@ -186,6 +186,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..params import VehicleParams
+from ..setup import DEFLECTION_PEAK_FACTOR, DEFLECTION_RMS_LIMIT, Limits
 from .mpc import (MPC_OUTPUTS, GAMMA2, LMIError, MixedLMI, MPCStep, delayed_covariance,
                   _SOLVER_OPTS)
 
@@ -195,16 +196,13 @@ __all__ = ["FORCE_MAX", "VOLTAGE_MAX", "DEFLECTION_RMS_LIMIT", "DEFLECTION_PEAK_
            "offline_ellipsoids", "default_direction", "ClippedLaw", "TrackRun",
            "simulate_constrained", "active_table", "violations", "central_gain_of"]
 
-#: Bound on each hydraulic actuator force, N (the limit section 6.2.2 states).
-FORCE_MAX = 4e3
+#: Bound on each hydraulic actuator force, N (the limit section 6.2.2 states;
+#: :class:`railvib.setup.Limits`, the one home of the limits).
+FORCE_MAX = Limits().force
 #: Bound on each piezo actuator voltage, V (the required range, thesis section 7).
-VOLTAGE_MAX = 1e3
-#: The deflection limit section 6.2.2 states, read as an RMS limit (m; module doc).
-DEFLECTION_RMS_LIMIT = 0.012
-#: Per-sample working space as a multiple of the RMS limit (a choice; module doc).
-DEFLECTION_PEAK_FACTOR = 3.0
+VOLTAGE_MAX = Limits().voltage
 #: Bound on each suspension deflection at every sample (m): 3 x 12 mm (module doc).
-DEFLECTION_MAX = DEFLECTION_PEAK_FACTOR * DEFLECTION_RMS_LIMIT
+DEFLECTION_MAX = Limits().deflection
 
 #: Tolerance on a bound in the independent checks (relative, solver tolerance ~1e-7).
 _BOUND_RTOL = 1e-5

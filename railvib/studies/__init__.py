@@ -22,7 +22,10 @@ anyone else's the same way.
 * :mod:`~railvib.studies.limits`: actuator limits from the exact covariance
   and from clipped time runs (:mod:`railvib.saturation`):
   :func:`saturation_margins`, :func:`saturation_onset`,
-  :func:`clipping_comfort`.
+  :func:`clipping_comfort`;
+* :mod:`~railvib.studies.benchmark`: every measure of one design in a setup
+  (RMS, comfort, limits, speed, Monte Carlo, spillover), for
+  ``python -m railvib benchmark``.
 """
 
 from .common import comfort_row, loop
