@@ -49,8 +49,8 @@ RUNS = ROOT / "_build" / "runs"
 
 # One BLAS thread per process (unless the caller chose otherwise): the models
 # are small (tens of states), so a second BLAS thread gains nothing, while the
-# book and the tests run two processes at once on a 2-core machine and the
-# oversubscribed threads made each about twice as slow (benchmarks/bench_book.py).
+# book and the tests run two processes at once on a 2-core machine, where
+# oversubscribed threads slow both down.
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
