@@ -68,7 +68,7 @@ sphinx:
     # and the numpydoc type vocabulary ("array_like", "optional", ...), have
     # no target here and must not fail the build. Anything else still must.
     nitpick_ignore_regex:
-      - ['py:.*', '(numpy|scipy|matplotlib|control|dataclasses|pandas)(\..+)?']
+      - ['py:.*', '(numpy|scipy|matplotlib|control|dataclasses|pandas|cvxpy|pathlib|types)(\..+)?']
       - ['py:class', 'optional|array_like|sequence|callable|ndarray|StateSpace|TransferFunction|Axes']
 
 html:

@@ -14,8 +14,9 @@ from .params import GRAVITY
 __all__ = ["UNITS", "unit", "display_unit", "display_factor", "indices", "output_indices",
            "input_indices"]
 
-#: Signal families by name prefix: ``prefix -> (SI unit, display unit, factor
-#: from SI to display)``. Accelerations ``acc_*`` in %g (of :data:`GRAVITY`),
+#: Signal families by name prefix, ``prefix -> (SI unit, display unit, factor
+#: from SI to display)``. Accelerations ``acc_*`` in %g (of
+#: :data:`railvib.params.GRAVITY`),
 #: deflections ``defl_*`` in mm, forces ``u_*`` (and ``force*``) in kN,
 #: voltages ``V_*`` (actuators) and ``s_*`` (sensors) in V, track velocity
 #: inputs ``w_*`` in m/s.

@@ -1279,7 +1279,7 @@ def hinf_lmi_design(p: VehicleParams, weights: Weights, piezo_inputs: bool,
     with the central controller at the same level). The controller is proper
     (D_k != 0) and generally not the central one; its closed-loop norm is
     checked against the level (:func:`hinf_lmi`). ``gamma_opt`` of the
-    returned :class:`Design` is the LMI's minimised level (the level divided
+    returned :class:`~railvib.controllers.design.Design` is the LMI's minimised level (the level divided
     by ``margin``) when ``gamma`` is None, nan otherwise. ``lmi``: a callable
     with the signature of :func:`hinf_lmi` used instead of it."""
     G = design_vehicle(p, piezo, config, n_modes)

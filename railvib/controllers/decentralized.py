@@ -71,7 +71,7 @@ def suspension_controller(p: VehicleParams, kind: str) -> control.StateSpace:
 
 
 def suspension_design(p: VehicleParams, kind: str) -> Design:
-    """K_2 of :func:`suspension_controller` as a :class:`Design` named
+    """K_2 of :func:`suspension_controller` as a :class:`~railvib.controllers.design.Design` named
     ``K_sky``, ``K_rLQG`` or ``K_LQG``; its info holds the ``kind`` and the
     gains (``c_b`` N s/m and ``c_1`` for the skyhook, ``q_1``, ``q_2`` for
     LQG)."""
@@ -87,7 +87,7 @@ def decentralized_design(p: VehicleParams, config: Configuration, q_y,
     """K_1 (:func:`railvib.controllers.structural_damping.structural_damping`,
     piezo sensors -> voltages) with, when ``kind`` is given, the K_2 of
     :func:`suspension_design` (accelerations -> forces), designed
-    independently (Fig 7.1): one :class:`Design` named ``K_1`` or
+    independently (Fig 7.1): one :class:`~railvib.controllers.design.Design` named ``K_1`` or
     ``K_1+<K_2 name>`` with the blocks (K_1[, K_2])."""
     k1 = sd.structural_damping(p, config, q_y, piezo)
     blocks = (k1,)

@@ -1,6 +1,6 @@
 r"""A controller design as data, and the one loop builder.
 
-:class:`Design` is what every design function of :mod:`railvib.controllers`
+:class:`Design` is what every design function of ``railvib.controllers``
 returns (skyhook, LQG, K_1, K_1 + K_2, H2, H-infinity, MPC) and what a user
 writes for a controller of their own: named controller blocks (each a
 :class:`control.StateSpace` whose inputs are plant output names and whose
@@ -62,7 +62,7 @@ __all__ = ["Design", "close", "passive", "state_feedback", "ACTUATORS", "RATE_OU
 
 #: Actuator models of :func:`close`.
 ACTUATORS = ("ideal", "lag", "hydraulic")
-#: Outputs a loop with hydraulic actuators adds: the suspension deflection rates (m/s).
+#: Outputs a loop with hydraulic actuators adds (the suspension deflection rates, m/s).
 RATE_OUTPUTS = ["defl_rate_L", "defl_rate_R"]
 
 
@@ -106,7 +106,7 @@ class Design:
         A nonlinear sampled law ``x -> u`` (constrained MPC, for instance)
         that the sampled simulator applies instead of the gain; the gain
         (if any) remains its linearisation for the linear studies.
-    info : mapping
+    info : dict
         How the design was obtained (weights, levels, solver status); shown,
         never used to close the loop. Each entry is also an attribute
         (``design.gamma`` for ``info["gamma"]``).
@@ -184,7 +184,7 @@ class Design:
 
     @property
     def drives(self) -> tuple:
-        """Plant inputs the design drives: the blocks' outputs, then the gain's."""
+        """Plant inputs the design drives (the blocks' outputs, then the gain's)."""
         return tuple(s for b in self.blocks for s in b.output_labels) + self.gain_inputs
 
     def continuous(self) -> "Design":

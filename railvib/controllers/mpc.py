@@ -9,9 +9,11 @@ What is here
   point (:meth:`MixedLMI.verify`).
 * :func:`central_gain`: the Riccati solution the LMI approaches (used to
   precondition the LMI and as a cross-check).
-* :func:`simulate_mpc`: the receding-horizon loop on the sampled model
-  driven by the seeded random track of :func:`railvib.track.random_track`;
-  :func:`simulate_fixed` the same with a fixed gain.
+* :func:`simulate_mpc`: the receding-horizon loop (:class:`RecedingLaw`) on
+  the sampled model driven by the seeded random track of
+  :func:`railvib.track.random_track`, run by the one sampled simulator
+  :func:`railvib.controllers.sampled.simulate`; :func:`simulate_fixed` the
+  fast (modal) route of a fixed gain.
 * :func:`delayed_covariance`, :func:`sampled_rms`: the exact stationary RMS of a
   fixed-gain discrete loop under the delayed track (Stein analogue of
   :func:`railvib.assess.rms`).
@@ -24,8 +26,8 @@ The flexible vehicle of :func:`railvib.controllers.centralized.design_vehicle` (
 bending modes, 14 states, the model of the rest of chapter 8) sampled with a
 zero-order hold at Ts = 1 ms. The thesis writes x in R^12 "as for the
 flexible model of chapter 5", but its chapter-5 model has 16 states in its
-own count (A_r 12x12 plus A_f 4x4, (4.59)); with one mode (``n_modes=1``,
-12 states here) Table 8.4 changes by < 0.2 %. Inputs ``u = [u_L, u_R, V_1,
+own count (A_r 12x12 plus A_f 4x4, (4.59)); ``n_modes=1`` gives 12 states
+here (chapter 8 shows how little Table 8.4 moves with it). Inputs ``u = [u_L, u_R, V_1,
 V_2, V_3]`` (8.39) (or the forces only), track velocities w (2), outputs
 ``y = [acc_C, acc_L, acc_R, defl_L, defl_R]`` (8.40) with ``y = C x + D_1u
 u`` (D_1w = 0), ``z = [R_LQ^(1/2) u; Q_LQ^(1/2) y]`` with R_LQ (8.54),
@@ -51,13 +53,12 @@ Consequences used below:
   state-feedback H-infinity Riccati equation at level gamma (the cost of
   any admissible gain bounds the game's value from above), and P_inf is the
   infimum; so for every x0 != 0 the optimum tends to x0' P_inf x0 and the
-  gain to the central gain F_inf of :func:`central_gain`. On the thesis
-  model the LMI's gain differs from F_inf by a relative Frobenius norm of
-  ~1e-3 (median over the ~700 states visited in the runs below; worst 8e-2,
-  near-degenerate directions), so the receding-horizon law is a fixed gain
-  up to solver tolerance. (The lowest achievable level, :func:`gamma_min`,
-  is gamma = 22.5, gamma^2 = 504, so the printed gamma^2 = 1000 is
-  feasible; the closed loop reaches an H-infinity norm of 28.3.)
+  gain to the central gain F_inf of :func:`central_gain`: the
+  receding-horizon law is a fixed gain up to solver tolerance and to
+  near-degenerate directions of the state (chapter 8 measures the
+  difference along a record). Whether the printed gamma^2 = 1000 is
+  feasible is decided by the lowest achievable level, :func:`gamma_min`
+  (chapter 8 computes it).
 * at the printed x0 = 0 (8.53) the optimum alpha^2 = gamma^2 wbar^2 leaves
   Q and Y free (any admissible gain is optimal); since u = F x0 = 0 there,
   :func:`simulate_mpc` makes its first solve at the first nonzero state.
@@ -65,8 +66,8 @@ Consequences used below:
 Numerics (why the LMI as written fails and what makes it solve)
 ---------------------------------------------------------------
 At Ts = 1 ms, A = I + Ts A_d: in (8.50) the -Q and A Q blocks cancel to
-~1e-3 of their size and both Clarabel and SCS fail. Three exact changes make
-Clarabel converge in 16-19 iterations (~0.8 s; 24-26 for ``form="reduced"``):
+a small fraction of their size and both Clarabel and SCS fail. Three exact
+changes make Clarabel converge (``benchmarks/bench_mpc.py`` times a solve):
 
 1. Delta form. With A_d = (A - I)/Ts, B_2d = B_2/Ts, B_1d = B_1/Ts, the
    variables Q = Ts Q^, Y = Ts Y^ (the discrete cost-to-go is 1/Ts times the
@@ -83,10 +84,10 @@ Clarabel converge in 16-19 iterations (~0.8 s; 24-26 for ``form="reduced"``):
    bounded-real LMI plus O(sqrt(Ts)) couplings; (8.49) becomes
    ``[[1, g wbar, x0'/sqrt(Ts)], [g wbar, a, 0], [x0/sqrt(Ts), 0, Q^]] >= 0``.
 2. State and input scaling. Diagonal scaling of the states (passive RMS) is
-   not enough: the optimal Q^ has a condition number ~3e6 in those
+   not enough: the optimal Q^ stays badly conditioned in those
    coordinates and Clarabel still stops with NumericalError. The states are
    therefore changed by the full congruence x = T xs with
-   ``T = (Ts P_inf)^(-1/2)`` (P_inf from the Riccati equation, 16 ms), so
+   ``T = (Ts P_inf)^(-1/2)`` (P_inf from the Riccati equation), so
    the optimal Q^ is near the identity; the inputs are scaled to unit
    columns of Dzu (N and V differ by 1e3 in weight).
 3. Normalisation. The problem is scaled by ``c^2 = 1 / (x0' P_inf x0 +
@@ -111,23 +112,13 @@ adds them, with chosen bounds, beyond the thesis).
 Receding horizon and cost
 -------------------------
 :func:`simulate_mpc` re-solves every ``every`` samples; ``every=1`` is the
-thesis's per-sample law. One solve takes ~0.8 s (Clarabel, one thread; ~1.8
-s when two run at once on two cores), i.e. 15-30 min per simulated second
-at every=1. Measured against :func:`simulate_fixed` with the gain of
-:func:`fixed_gain` on the same track (seed 0, with piezo):
-
-* 0.2 s at every=1 (199 solves): largest sample-wise difference 0.75 % of
-  the signal's peak (voltages; < 0.3 % for the body signals), RMS within
-  0.4 %;
-* 10 s at every=20 (500 solves, 11 min): RMS within 0.1 % (accelerations,
-  deflections, forces) and 0.5 % (voltages); single samples differ by up
-  to 12 % of the peak acceleration where one solve returned a gain 7 %
-  off and held it for 20 samples.
-
-So re-solving less often than every sample changes the RMS by far less
-than the statistical scatter of any practical run, and Table 8.4 is
-computed from the fixed gain of :func:`fixed_gain` (one LMI solve per
-row) by the exact covariance of :func:`sampled_rms`.
+thesis's per-sample law, one LMI solve per sample
+(``benchmarks/bench_mpc.py`` times a solve; chapter 8 runs the law). Chapter
+8 compares it with :func:`simulate_fixed`, the gain of :func:`fixed_gain`
+held on the same track, and ``tests/test_mpc_receding.py`` holds the two
+within a stated tolerance: re-solving changes the gain little along a
+record, so Table 8.4 is computed from the fixed gain of :func:`fixed_gain`
+(one LMI solve per row) by the exact covariance of :func:`sampled_rms`.
 
 Delayed covariance (discrete)
 -----------------------------
@@ -157,6 +148,7 @@ import control
 from .. import assess
 from ..assess import to_display
 from .centralized import design_vehicle, PIEZO_INPUTS
+from . import sampled
 from .design import Design, close, state_feedback
 from ..model import CONTROL_INPUTS, TRACK_INPUTS
 from ..params import VehicleParams
@@ -167,7 +159,7 @@ from ..track import random_track, white_noise_intensity
 __all__ = ["MPC_OUTPUTS", "TS", "GAMMA2", "R1", "R2", "Q1", "Q2", "LMIError",
            "discrete_model", "weighted_plant", "central_gain", "gamma_min",
            "MixedLMI", "mixed_lmi", "MPCStep", "delayed_covariance", "sampled_rms",
-           "sampled_loop", "simulate_fixed", "rms_time", "simulate_mpc", "MPCRun", "fixed_gain",
+           "sampled_loop", "simulate_fixed", "rms_time", "simulate_mpc", "RecedingLaw", "MPCRun", "fixed_gain",
            "representative_state", "fixed_gain_design"]
 
 #: Output order of (8.40).
@@ -223,6 +215,7 @@ class _Plant:
     Ts: float
     inputs: tuple
     states: tuple
+    outputs: tuple = tuple(MPC_OUTPUTS)
 
 
 def weighted_plant(sysd: control.StateSpace, r=(R1, R2), q=(Q1, Q2)) -> _Plant:
@@ -454,11 +447,11 @@ class MixedLMI:
 
         Parameters
         ----------
-        Qs, Ys : cvxpy expressions or ndarrays
+        Qs, Ys : cvxpy.Expression or numpy.ndarray
             Q and Y in the scaled states and inputs of :attr:`scaling`.
-        a : cvxpy expression or float
+        a : cvxpy.Expression or float
             alpha^2 (thesis form) or 1.
-        lib : module, optional
+        lib : types.ModuleType, optional
             ``cvxpy`` to build the constraint; None evaluates it with numpy.
         h : optional
             Factor of the gamma^2 block on its own (default ``a``); the
@@ -466,7 +459,7 @@ class MixedLMI:
 
         Returns
         -------
-        cvxpy expression or ndarray
+        cvxpy.Expression or numpy.ndarray
             The matrix that (8.50) requires to be negative definite.
         """
         return self._lmi_850(Qs, Ys, a, lib, h)
@@ -689,9 +682,12 @@ class _ModalLoop:
 def simulate_fixed(sysd, F, p: VehicleParams, duration: float, seed: int = 0,
                    settle: float = 0.0) -> dict:
     """Fixed-gain loop u = F x on the seeded random track (ZOH model, exact at
-    the samples), from rest, by modal recursion of A + B2 F (cheap: no
-    matrix exponential per step). Returns ``{"t", <outputs (8.40)>, <controls>}`` in SI, the
-    samples after ``settle`` s."""
+    the samples), from rest, by modal recursion of A + B2 F (no Python loop
+    per sample): the fast route of a linear law, equal at the samples to
+    :func:`railvib.controllers.sampled.simulate` with
+    :class:`~railvib.controllers.sampled.GainLaw` (the tests hold the two
+    routes together). Returns ``{"t", <outputs (8.40)>, <controls>}`` in SI,
+    the samples after ``settle`` s."""
     pl = _as_plant(sysd)
     F, Acl = _check_gain(pl, F)
     t, wf, wr, _ = random_track(p, duration + settle, pl.Ts, seed)
@@ -708,8 +704,8 @@ def rms_time(sysd, F, p: VehicleParams, duration: float = 2000.0, seed: int = 0,
     """RMS of the fixed-gain loop from a simulation on the seeded random track
     (:func:`simulate_fixed`, processed in chunks of ``chunk`` samples so long
     records need little memory), after discarding ``settle`` s; display
-    units. The statistical scatter (20 seeds) is ~2-3 % (relative standard
-    deviation) at 200 s and falls as 1/sqrt(duration)."""
+    units. Its statistical scatter falls as 1/sqrt(duration) (chapter 8
+    measures it over seeds and record lengths)."""
     pl = _as_plant(sysd)
     F, Acl = _check_gain(pl, F)
     t, wf, wr, _ = random_track(p, duration + settle, pl.Ts, seed)
@@ -747,62 +743,78 @@ class MPCRun:
     solve_seconds: float = 0.0
 
 
+class RecedingLaw:
+    """The receding-horizon law of (8.49)-(8.50) as a law object
+    (:mod:`railvib.controllers.sampled`).
+
+    At the first nonzero state, and then every ``every`` samples, the LMI
+    is solved at the current state, F(k) = Y Q^-1, and u(k) = F(k) x(k) is
+    applied (F held between solves; u = 0 before the first solve, from rest
+    (8.53)).
+
+    Parameters
+    ----------
+    lmi : MixedLMI
+        The problem re-solved.
+    every : int
+        Re-solve period in samples (1: the thesis's per-sample law).
+    keep_steps : bool
+        Keep every :class:`MPCStep` in ``steps``.
+    """
+
+    def __init__(self, lmi: MixedLMI, every: int = 1, keep_steps: bool = True):
+        if not (isinstance(every, (int, np.integer)) and every >= 1):
+            raise ValueError(f"every must be a positive integer, got {every!r}")
+        self.lmi, self.every, self.keep_steps = lmi, int(every), keep_steps
+        self.name = f"receding-horizon LMI (every {self.every})"
+        self.reset()
+
+    def reset(self):
+        """Forget the gain: the next nonzero state is solved again."""
+        self.F, self._k, self._next = None, 0, None
+        self.steps, self.solve_seconds = [], []
+        self._zero = np.zeros(self.lmi.plant.B2.shape[1])
+
+    def __call__(self, x) -> np.ndarray:
+        """u(k) = F(k) x(k)."""
+        k = self._k
+        self._k += 1
+        if self.F is None and np.any(x != 0):
+            self._next = k
+        if self._next is not None and k == self._next:
+            st = self.lmi.solve(x)
+            self.F = st.F
+            self.solve_seconds.append(st.seconds)
+            if self.keep_steps:
+                self.steps.append(st)
+            self._next = k + self.every
+        return self.F @ x if self.F is not None else self._zero
+
+
 def simulate_mpc(lmi: MixedLMI, p: VehicleParams, duration: float, seed: int = 0,
                  every: int = 1, settle: float = 0.0, progress: bool | None = None,
                  keep_steps: bool = True) -> MPCRun:
     """Receding-horizon mixed H2/H-infinity MPC on the sampled vehicle.
 
-    From rest (x0 = 0, (8.53)) on the seeded random track: at the first
-    nonzero state and then every ``every`` samples the LMI is re-solved at
-    the current state, F(k) = Y Q^-1, and u(k) = F(k) x(k) is applied (held
-    between solves). ``every=1`` is the per-sample law (one LMI solve per
-    sample; ``benchmarks/bench_mpc.py`` times a solve).
-    ``progress`` shows a tqdm bar (default: when more than 20 solves).
+    :class:`RecedingLaw` run by :func:`railvib.controllers.sampled.simulate`
+    from rest on the seeded random track, the first ``settle`` s
+    discarded. ``every=1`` is the per-sample law (one LMI solve per
+    sample; ``benchmarks/bench_mpc.py`` times a solve). ``progress`` shows
+    a tqdm bar (default: when more than 20 solves).
     """
-    if not (isinstance(every, (int, np.integer)) and every >= 1):
-        raise ValueError(f"every must be a positive integer, got {every!r}")
+    law = RecedingLaw(lmi, every, keep_steps)
     if not (math.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be positive, got {duration!r}")
     pl = lmi.plant
-    t, wf, wr, _ = random_track(p, duration + settle, pl.Ts, seed)
-    N = t.size
-    n_solves = N // every + 1
+    n_samples = int(round((duration + settle) / pl.Ts))
     if progress is None:
-        progress = n_solves > 20
-    from tqdm.auto import tqdm
-    A, B1, B2 = pl.A, pl.B1, pl.B2
-    Cy = np.vstack([pl.C, np.zeros((pl.B2.shape[1], pl.A.shape[0]))])
-    Dy = np.vstack([pl.D1u, np.eye(pl.B2.shape[1])])
-    x = np.zeros(pl.A.shape[0])
-    F = None
-    next_solve = None
-    Yv = np.empty((N, Cy.shape[0]))
-    steps, solve_s = [], 0.0
-    W = np.vstack([wf, wr]).T
-    BW = W @ B1.T
-    bar = tqdm(total=N, disable=not progress, unit="sample", desc="MPC")
-    for k in range(N):
-        if F is None and np.any(x != 0):
-            next_solve = k
-        if next_solve is not None and k == next_solve:
-            st = lmi.solve(x)
-            F = st.F
-            solve_s += st.seconds
-            if keep_steps:
-                steps.append(st)
-            next_solve = k + every
-        u = F @ x if F is not None else np.zeros(B2.shape[1])
-        Yv[k] = Cy @ x + Dy @ u
-        x = A @ x + B2 @ u + BW[k]
-        if k % 1000 == 999:
-            bar.update(1000)
-    bar.update(N - bar.n)
-    bar.close()
+        progress = n_samples // law.every + 1 > 20
+    rec = sampled.simulate(law, lmi, p, duration + settle, seed, progress=progress)
     first = int(round(settle / pl.Ts))
     names = MPC_OUTPUTS + list(pl.inputs)
-    signals = {nm: Yv[first:, i] for i, nm in enumerate(names)}
-    return MPCRun(t[first:] - t[first], signals, _rms_of(signals, names), steps, int(every),
-                  solve_s)
+    signals = {nm: rec.signals[nm][first:] for nm in names}
+    return MPCRun(rec.t[first:] - rec.t[first], signals, _rms_of(signals, names), law.steps,
+                  law.every, float(np.sum(law.solve_seconds)))
 
 
 # ---------------------------------------------------------------------------
@@ -810,13 +822,13 @@ def simulate_mpc(lmi: MixedLMI, p: VehicleParams, duration: float, seed: int = 0
 # ---------------------------------------------------------------------------
 
 def fixed_gain_design(sysd, gamma2: float = GAMMA2, name: str = "MPC") -> Design:
-    """The fixed-gain MPC of Table 8.4 as a sampled :class:`Design`.
+    """The fixed-gain MPC of Table 8.4 as a sampled :class:`~railvib.controllers.design.Design`.
 
     One LMI solve (:class:`MixedLMI` and :func:`fixed_gain`) on the sampled
     model ``sysd`` (:func:`discrete_model`); the design is ``u = F x``
     sampled at ``sysd.dt`` on the inputs ``u_L, u_R[, V_1..V_3]``. Its info
     holds ``gamma2`` and the ``lmi`` (for its bounds and verifications).
-    :meth:`Design.continuous` applies the gain without sampling.
+    :meth:`~railvib.controllers.design.Design.continuous` applies the gain without sampling.
     """
     lmi = MixedLMI(sysd, gamma2)
     F = fixed_gain(lmi).F

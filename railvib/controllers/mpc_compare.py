@@ -1,6 +1,7 @@
 r"""Constrained laws side by side on seeded track records (beyond thesis 8.5).
 
-One loop runs every law (:func:`simulate_law`): the sampled vehicle of
+One loop runs every law (:func:`simulate_law`, i.e.
+:func:`railvib.controllers.sampled.simulate`): the sampled vehicle of
 :mod:`railvib.controllers.mpc` from rest on a seeded record of
 :func:`railvib.track.random_track`, ``u(k) = law(x(k))``, with the wall time
 of every call. :func:`summarise` turns a record into one row of measured
@@ -43,17 +44,15 @@ kN, V, ms).
 from __future__ import annotations
 
 import math
-import time
-from dataclasses import dataclass
 
 import numpy as np
 
 from .. import comfort
 from ..params import VehicleParams
-from ..track import random_track
-from .mpc import MPC_OUTPUTS, MixedLMI
+from .mpc import MixedLMI
+from .sampled import LawRecord, PassiveLaw, simulate
 
-__all__ = ["ROUGH_FACTOR", "ROUGH_SEED", "COLUMNS", "PassiveLaw", "LawRecord", "simulate_law",
+__all__ = ["ROUGH_FACTOR", "ROUGH_SEED", "COLUMNS", "simulate_law",
            "wb_rms", "summarise", "compare", "for_display", "rough_track"]
 
 #: The rough record's roughness as a multiple of the thesis's (module doc).
@@ -81,59 +80,19 @@ def rough_track(p: VehicleParams, factor: float = ROUGH_FACTOR) -> VehicleParams
     return replace(p, track_roughness=factor * p.track_roughness)
 
 
-class PassiveLaw:
-    """No control: ``u = 0`` (the passive vehicle with the actuators idle)."""
-
-    def __init__(self, n_inputs: int, sample_time: float = 1e-3):
-        self.name, self.sample_time = "passive", float(sample_time)
-        self.demand = np.zeros(int(n_inputs))
-
-    def reset(self):
-        """Nothing to reset."""
-
-    def __call__(self, x) -> np.ndarray:
-        """Zero input."""
-        return self.demand
-
-
-@dataclass
-class LawRecord:
-    """One law on one record (:func:`simulate_law`), SI units.
-
-    law : name; t : sample times (s), shape (N,); signals : ``{name:
-    array (N,)}`` the outputs (8.40) and the applied inputs; demand : array
-    (N, n_u) of the inputs the law asked for; step_seconds : array (N,) wall
-    time of each call; solve_seconds : array of the solving calls' times
-    (the online law; otherwise equal to ``step_seconds``); u_max : (n_u,)
-    the input bounds; inputs : input names; states : array (N, n) of x(k).
-    """
-
-    law: str
-    t: np.ndarray
-    signals: dict
-    demand: np.ndarray
-    step_seconds: np.ndarray
-    solve_seconds: np.ndarray
-    u_max: np.ndarray
-    inputs: tuple
-    states: np.ndarray | None = None
-
-
 def simulate_law(law, lmi: MixedLMI, p: VehicleParams, duration: float, seed: int = 0,
                  u_max=None) -> LawRecord:
-    """Run a law on the seeded random track from rest: the one sampled simulator.
+    """Run a law on the seeded random track from rest, recorded with the
+    input bounds of the comparison.
 
-    ``x(k+1) = A x + B_2 u(k) + B_1 w(k)`` with ``u(k) = law(x(k))`` on the
-    zero-order-hold model of ``lmi`` (exact at the samples); any law object
-    works (clipped gains, ellipsoids, the QP, the online LMI, a
-    :class:`~railvib.controllers.design.Design`'s ``law``).
+    :func:`railvib.controllers.sampled.simulate` (the one sampled
+    simulator) on ``lmi``'s plant, with ``u_max`` defaulting to the bounds
+    of :func:`~railvib.controllers.mpc_constrained.constraint_bounds`.
 
     Parameters
     ----------
     law : callable
-        A law object: ``law(x) -> u`` (N, V), optionally with ``name``,
-        ``reset()`` (called first), ``demand`` (read after every call) and
-        ``solve_seconds`` (the online law's solving calls).
+        A law object (:mod:`railvib.controllers.sampled`).
     lmi : MixedLMI
         The sampled plant.
     p : VehicleParams
@@ -143,43 +102,16 @@ def simulate_law(law, lmi: MixedLMI, p: VehicleParams, duration: float, seed: in
     seed : int
         Track seed.
     u_max : array_like, optional
-        Input bounds (N, V) for the counts (default those of
-        :func:`~railvib.controllers.mpc_constrained.constraint_bounds`).
+        Input bounds (N, V) for the counts.
 
     Returns
     -------
     LawRecord
     """
     from .mpc_constrained import constraint_bounds
-    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
-        raise ValueError(f"duration must be positive, got {duration!r}")
-    pl = lmi.plant
-    u_max = np.asarray(constraint_bounds(lmi).u_max if u_max is None else u_max, float)
-    t, wf, wr, _ = random_track(p, duration, pl.Ts, seed)
-    N, n, nu = t.size, pl.A.shape[0], pl.B2.shape[1]
-    A, B2 = pl.A, pl.B2
-    BW = np.vstack([wf, wr]).T @ pl.B1.T
-    X, U, D = np.empty((N, n)), np.empty((N, nu)), np.empty((N, nu))
-    T = np.empty(N)
-    if hasattr(law, "reset"):
-        law.reset()
-    has_demand = hasattr(law, "demand")
-    x = np.zeros(n)
-    clock = time.perf_counter
-    for k in range(N):
-        X[k] = x
-        t0 = clock()
-        u = law(x)
-        T[k] = clock() - t0
-        U[k] = u
-        D[k] = law.demand if has_demand else u
-        x = A @ x + B2 @ u + BW[k]
-    Yv = X @ pl.C.T + U @ pl.D1u.T
-    sig = {nm: Yv[:, i] for i, nm in enumerate(MPC_OUTPUTS)}
-    sig.update({nm: U[:, i] for i, nm in enumerate(pl.inputs)})
-    solves = np.asarray(getattr(law, "solve_seconds", T), float)
-    return LawRecord(getattr(law, "name", type(law).__name__), t, sig, D, T,
-                     solves if solves.size else T, u_max, tuple(pl.inputs), X)
+    if u_max is None:
+        u_max = constraint_bounds(lmi).u_max
+    return simulate(law, lmi, p, duration, seed, u_max)
 
 
 def wb_rms(acc, sample_time: float, weighting: str = "Wb") -> float:

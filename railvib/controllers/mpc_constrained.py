@@ -8,8 +8,8 @@ Wan & Kothare (2003). The condensed-QP law is in
 :mod:`railvib.controllers.mpc_qp`, the side-by-side comparison on seeded
 records in :mod:`railvib.controllers.mpc_compare`.
 
-Contents
---------
+Parts of the constrained laws
+-----------------------------
 * :func:`constraint_bounds`: the bounds (a :class:`Bounds`): 4 kN per
   hydraulic actuator (the limit section 6.2.2 states), 1000 V per piezo
   actuator (the range of section 7), and the per-sample suspension
@@ -117,9 +117,9 @@ the passive vehicle's RMS deflection is already close to 12 mm: read as a
 per-sample bound, 12 mm is crossed by every law, passive or active, on the
 thesis's own track, the QP law that minimises the predicted excess
 included (``benchmarks/bench_mpc.py`` counts it). So the
-12 mm is read as the RMS limit (:data:`DEFLECTION_RMS_LIMIT`) and the
+12 mm is read as the RMS limit (:data:`~railvib.setup.DEFLECTION_RMS_LIMIT`) and the
 per-sample working space is three times it,
-:data:`DEFLECTION_MAX` = 36 mm (:data:`DEFLECTION_PEAK_FACTOR` = 3, our
+:data:`DEFLECTION_MAX` = 36 mm (:data:`~railvib.setup.DEFLECTION_PEAK_FACTOR` = 3, our
 choice: a Gaussian deflection at the RMS limit passes it in 0.27 % of the
 samples). The 4 kN force limit is applied per sample as the brief of this
 study fixes it, which the thesis's RMS forces already come close to; so the
@@ -187,6 +187,7 @@ import numpy as np
 
 from ..params import VehicleParams
 from ..setup import DEFLECTION_PEAK_FACTOR, DEFLECTION_RMS_LIMIT, Limits
+from . import sampled
 from .mpc import (MPC_OUTPUTS, GAMMA2, LMIError, MixedLMI, MPCStep, delayed_covariance,
                   _SOLVER_OPTS)
 
@@ -201,7 +202,7 @@ __all__ = ["FORCE_MAX", "VOLTAGE_MAX", "DEFLECTION_RMS_LIMIT", "DEFLECTION_PEAK_
 FORCE_MAX = Limits().force
 #: Bound on each piezo actuator voltage, V (the required range, thesis section 7).
 VOLTAGE_MAX = Limits().voltage
-#: Bound on each suspension deflection at every sample (m): 3 x 12 mm (module doc).
+#: Bound on each suspension deflection at every sample, m (3 x 12 mm, module doc).
 DEFLECTION_MAX = Limits().deflection
 
 #: Tolerance on a bound in the independent checks (relative, solver tolerance ~1e-7).
@@ -669,7 +670,7 @@ class OfflineMPC:
         Booleans, shape ``(N - 1,)``.
         Pairs (i, i+1) between which interpolation keeps the bounds and
         invariance (module doc).
-    interpolate : bool or "always"
+    interpolate : bool or str
         Interpolate between neighbours where :attr:`pair_ok` (True, default),
         never (False), or between every pair (``"always"``, module doc).
     name, sample_time, demand
@@ -743,7 +744,7 @@ class OfflineMPC:
 
     def step(self, x) -> np.ndarray:
         """Control input u(k) (N, V) at the state x (SI). Outside E_1 the
-        input is that of the radial projection (module doc); :attr:`demand`
+        input is that of the radial projection (module doc); ``demand``
         is then the unprojected ``F_1 x``."""
         v = self._L @ x
         v = v.reshape(self._N, self._n)
@@ -900,7 +901,7 @@ class ClippedLaw:
         self.demand = np.zeros_like(self.demand)
 
     def step(self, x) -> np.ndarray:
-        """Clipped input at the state x; :attr:`demand` is ``F x``."""
+        """Clipped input at the state x; ``demand`` is ``F x``."""
         self.demand = self.F @ x
         return np.clip(self.demand, -self.u_max, self.u_max)
 
@@ -1027,14 +1028,12 @@ def simulate_constrained(law, lmi: MixedLMI, p: VehicleParams, duration: float,
 
     See Also
     --------
-    railvib.controllers.mpc_compare.simulate_law : the simulator this
-    runs (with per-step timing, for the comparison tables).
+    railvib.controllers.sampled.simulate : the one sampled simulator, run here.
     """
-    from .mpc_compare import simulate_law
     if isinstance(law, ConstrainedLMI):
         law = OnlineLMILaw(law, 1)
-    rec = simulate_law(law, lmi, p, duration, seed)
     u_max = np.asarray(constraint_bounds(lmi).u_max)
+    rec = sampled.simulate(law, lmi, p, duration, seed, u_max)
     over = int(np.sum(np.any(np.abs(rec.demand) > u_max * (1 + 1e-9), axis=1)))
     return TrackRun(rec.t, rec.signals, rec.states if keep_states else None,
                     name or rec.law, over, list(getattr(law, "steps", [])))

@@ -7,8 +7,8 @@ control problem as a small quadratic programme whose data change with the
 state only through its bounds, solved by an embedded, warm-started QP
 solver at every sample.
 
-Contents
---------
+Parts of the QP law
+-------------------
 * :func:`game_cost`: the cost matrices for which the unconstrained optimum
   is exactly the central gain ``F_inf`` the thesis's LMI approaches.
 * :func:`condense`: the condensed QP (a :class:`CondensedQP`) for given
@@ -112,10 +112,10 @@ __all__ = ["SOLVERS", "DEFAULT_BLOCKS", "DEFAULT_MARGIN", "game_cost", "Condense
 #: QP solvers :class:`QPMPC` can use (each imported only when asked for).
 SOLVERS = ("daqp", "osqp", "piqp", "proxqp")
 
-#: Default move blocking: block lengths in samples (horizon 127 samples).
+#: Default move blocking, block lengths in samples (horizon 127 samples).
 DEFAULT_BLOCKS = (1, 2, 4, 8, 16, 32, 64)
-#: Default tightening of the predicted deflection bound (a tenth of it): the
-#: prediction sets the track to zero, so the real deflection runs above it.
+#: Default tightening of the predicted deflection bound, a tenth of it (the
+#: prediction sets the track to zero, so the real deflection runs above it).
 DEFAULT_MARGIN = 0.1
 
 _BIG = 1e20

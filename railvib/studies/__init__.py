@@ -4,25 +4,25 @@ Each study takes a :class:`railvib.setup.Setup` and designs, as ``{name:
 Design}`` (:class:`railvib.controllers.design.Design`), or design factories
 ``{name: factory(setup) -> Design}`` where the study designs anew (the speed
 sweep), and returns plain rows (lists of dicts) in SI units unless a column
-name says otherwise. Nothing here imports :mod:`railvib.thesis`: the thesis's
+name says otherwise. Nothing here imports ``railvib.thesis``: the thesis's
 designs reach a study through its registry (:mod:`railvib.thesis.designs`),
 anyone else's the same way.
 
-* :mod:`~railvib.studies.common`: :func:`loop` (a design closed in a setup)
-  and :func:`comfort_row` (the comfort of a loop);
-* :mod:`~railvib.studies.ride`: :func:`comfort_table`, RMS, Wb, N_MV,z and
+* :mod:`~railvib.studies.common`: :func:`~railvib.studies.common.loop` (a design closed in a setup)
+  and :func:`~railvib.studies.common.comfort_row` (the comfort of a loop);
+* :mod:`~railvib.studies.ride`: :func:`~railvib.studies.ride.comfort_table`, RMS, Wb, N_MV,z and
   Wz per design;
-* :mod:`~railvib.studies.speed`: :func:`speed_sweep` over running speed,
-  designs fixed or made anew at each speed; :func:`wheelbase_dips`;
-* :mod:`~railvib.studies.modes`: :func:`spillover`, designs on the model
+* :mod:`~railvib.studies.speed`: :func:`~railvib.studies.speed.speed_sweep` over running speed,
+  designs fixed or made anew at each speed; :func:`~railvib.studies.speed.wheelbase_dips`;
+* :mod:`~railvib.studies.modes`: :func:`~railvib.studies.modes.spillover`, designs on the model
   with more bending modes than they were designed on;
-* :mod:`~railvib.studies.robust`: :func:`monte_carlo` robustness over drawn
+* :mod:`~railvib.studies.robust`: :func:`~railvib.studies.robust.monte_carlo` robustness over drawn
   vehicles and actuator bandwidths (:mod:`railvib.robustness`),
-  :func:`actuator_effect`, :func:`sensitivity`;
+  :func:`~railvib.studies.robust.actuator_effect`, :func:`~railvib.studies.robust.sensitivity`;
 * :mod:`~railvib.studies.limits`: actuator limits from the exact covariance
   and from clipped time runs (:mod:`railvib.saturation`):
-  :func:`saturation_margins`, :func:`saturation_onset`,
-  :func:`clipping_comfort`;
+  :func:`~railvib.studies.limits.saturation_margins`, :func:`~railvib.studies.limits.saturation_onset`,
+  :func:`~railvib.studies.limits.clipping_comfort`;
 * :mod:`~railvib.studies.benchmark`: every measure of one design in a setup
   (RMS, comfort, limits, speed, Monte Carlo, spillover), for
   ``python -m railvib benchmark``.

@@ -134,7 +134,7 @@ def read_vehicle(path) -> VehicleParams:
 
     Parameters
     ----------
-    path : str or Path
+    path : str or pathlib.Path
         The file.
 
     Returns
@@ -214,7 +214,7 @@ def load_controller(path, setup: Setup) -> Design:
 
     Parameters
     ----------
-    path : str or Path
+    path : str or pathlib.Path
         The Python file defining ``controller(setup)``.
     setup : Setup
         What ``controller`` is given, and what its signals are checked
@@ -290,9 +290,9 @@ def load_controller(path, setup: Setup) -> Design:
 
 # ===================================================================== the run
 
-#: Monte Carlo vehicles per design by default: small enough that one user
+#: Monte Carlo vehicles per design by default (small enough that one user
 #: controller goes through the whole command, beside the thesis's designs,
-#: within the budget measured by benchmarks/bench_benchmark.py.
+#: within the budget measured by benchmarks/bench_benchmark.py).
 DEFAULT_DRAWS = 200
 
 
@@ -367,10 +367,10 @@ def prepare(vehicle_file=None, controller_files=(), names=None) -> Inputs:
 
     Parameters
     ----------
-    vehicle_file : str or Path, optional
+    vehicle_file : str or pathlib.Path, optional
         TOML vehicle file (:func:`read_vehicle`);
         the thesis's vehicle without one.
-    controller_files : sequence of str or Path
+    controller_files : sequence of str or pathlib.Path
         Controller files (:func:`load_controller`),
         each called with the setup of the vehicle.
     names : str or sequence of str, optional

@@ -26,13 +26,13 @@ CONTROLLERS = designs.THESIS_DESIGNS
 LABELS = designs.labels(CONTROLLERS)
 #: Designs the speed sweep also makes anew at each speed (Riccati or one Lyapunov solve).
 REDESIGNED = tuple(designs.factories())
-#: Nominal corner (rad/s) of the suspension force actuators in the Monte Carlo:
+#: Nominal corner (rad/s) of the suspension force actuators in the Monte Carlo,
 #: the first-order lag with which chapter 6 reproduces the thesis's
 #: "with real act." rows (``railvib.thesis.ch6.LAG_CORNER``, reading E6.4;
 #: ``railvib.thesis.ch6.lag_window`` gives the corners that fit those rows).
 ACTUATOR_CORNER = ch6.LAG_CORNER
-#: The designs of the saturation study: the flexible-model LQG of chapter 6
-#: and the constant-weight H2 design with piezo of Table 8.1.
+#: The designs of the saturation study (the flexible-model LQG of chapter 6
+#: and the constant-weight H2 design with piezo of Table 8.1).
 SATURATION_NAMES = ("K_LQG", "H2")
 
 
@@ -64,7 +64,7 @@ def robustness_setup(p: VehicleParams, cal, name: str, actuator: str = "ideal",
                      n_modes: int = 2):
     """``(plant, feedback)`` of one registry design for
     :func:`railvib.robustness.monte_carlo`: the vehicle builder of
-    :func:`railvib.studies.plant_builder` and the design made at
+    :func:`railvib.studies.robust.plant_builder` and the design made at
     ``p`` (:func:`mc_setup` for ``actuator``). ``cal`` is accepted for
     symmetry with the chapter's other functions (the registry reads the
     calibration itself)."""
@@ -110,7 +110,7 @@ def your_run(*, speed_kmh: float = rerun.THESIS_SPEED_KMH,
     closed around the vehicle with ``n_modes`` bending modes and ideal
     actuators, and assessed on its centre acceleration; then the same
     designs, with the suspension actuators as the lag of :func:`mc_setup`,
-    go through the Monte Carlo (:func:`railvib.studies.monte_carlo`,
+    go through the Monte Carlo (:func:`railvib.studies.robust.monte_carlo`,
     ``n_draws`` vehicles of seed ``seed``, actuator corner drawn within a
     factor ``bandwidth_factor`` of :data:`ACTUATOR_CORNER`).
 

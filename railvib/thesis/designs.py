@@ -132,6 +132,7 @@ def _mpc(setup: Setup) -> Design:
     return mpc.fixed_gain_design(sysd).continuous()
 
 
+#: The thesis's designs by name (:func:`register` adds one).
 REGISTRY: dict[str, Entry] = {}
 
 
@@ -194,7 +195,7 @@ def designs(setup: Setup, names=None) -> dict:
 
 def factories(names=None) -> dict:
     """``{name: factory(setup) -> Design}`` (cached through :func:`design`)
-    for ``names``, by default the cheap ones (:attr:`Entry.cheap`)."""
+    for ``names``, by default the cheap ones (``Entry.cheap``)."""
     names = [n for n, e in REGISTRY.items() if e.cheap] if names is None else names
     return {n: (lambda setup, n=n: design(n, setup)) for n in names}
 

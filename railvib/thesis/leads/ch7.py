@@ -65,7 +65,7 @@ def mixup_rms(p: VehicleParams, cal, config: int, k2: str, weight_of: int,
     return dc.decentralized_rms(p, cfg, k2, q, pz)
 
 
-#: The configuration mix-ups of hypothesis E7.6: (table, row) -> (config, K_2,
+#: The configuration mix-ups of hypothesis E7.6, (table, row) -> (config, K_2,
 #: configuration whose tuning is used, how it is matched).
 MIXUPS = {("Table 7.5", "2"): (2, "rLQG", 3, "damping"),
           ("Table 7.5", "4"): (4, "rLQG", 3, "weight"),

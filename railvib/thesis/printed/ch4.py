@@ -1,6 +1,6 @@
 """Chapter 4's printed numbers, as data (section 4.6 eigenvalues, Table 4.1, the pulse delay).
 
-:mod:`railvib.thesis.ch4` computes them.
+``railvib.thesis.ch4`` computes them.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Chapter 5's printed numbers, as data (section 5.1.6, section 5.3.3, Table 5.1).
 
-:mod:`railvib.thesis.ch5` computes them; :mod:`railvib.thesis.calibrations`
+``railvib.thesis.ch5`` computes them; :mod:`railvib.thesis.calibrations`
 fits two constants to Table 5.1 and defines the configurations of Fig. 5.14
 at the printed candidate positions.
 """

@@ -1,6 +1,6 @@
 """Chapter 7's printed numbers, as data (Tables 7.1-7.7).
 
-:mod:`railvib.thesis.ch7` computes them; :mod:`railvib.thesis.calibrations`
+``railvib.thesis.ch7`` computes them; :mod:`railvib.thesis.calibrations`
 fits the K_1 weights to Table 7.1 and the lever arm to Table 7.2. The rows of
 a K_2 alone (G + K_sky, G + K_rLQG, G + K_LQG) are chapter 6's loops, keyed
 by chapter 6's controller settings (:data:`K2_ALONE`).

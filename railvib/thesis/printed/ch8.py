@@ -1,6 +1,6 @@
 """Chapter 8's printed numbers, as data (Tables 8.1-8.4).
 
-:mod:`railvib.thesis.ch8` computes them.
+``railvib.thesis.ch8`` computes them.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Chapter 9's printed numbers, as data (Table 9.1, improvements on passive in %).
 
-Derived entries: :mod:`railvib.thesis.ch9` computes them from the RMS of
+Derived entries: ``railvib.thesis.ch9`` computes them from the RMS of
 chapters 7 and 8.
 """
 
