@@ -259,17 +259,29 @@ def test_central_controller_near_the_optimum(hinf, on):
 def test_central_controller_formula_agrees_with_slycot(hinf, on):
     """The central controller from the Riccati solutions (the design's) and
     slycot's sb10fd at the same level are one controller computed two ways:
-    frequency responses within 2 % (sb10fd's own error on these plants is of
-    order 1e-3, which is why the design does not use it)."""
+    frequency responses within 1e-3 of the largest entry.
+
+    sb10fd is given the plant in balanced state coordinates (a diagonal
+    similarity, scipy's ``matrix_balance``: the controller's transfer
+    function does not change). On the plant as built, whose states span
+    many orders of magnitude, sb10fd's controller is accurate only to a few
+    per cent and moves by that much under a 1e-10 relative perturbation of
+    the plant (on an AMD EPYC it missed the level; the design's controller
+    moved by ~1e-8), so an unbalanced comparison holds on one CPU and fails
+    on another. Balanced, the two routes agree to ~1e-4 under the same
+    perturbations, which is why the design does not use sb10fd."""
+    import scipy.linalg as sla
     d = hinf[on]
     n = len(d.controller.output_labels)
     A, B1, B2, C1, C2, D11, D12, D21, D22 = c._partition(d.plant, 3, n)
     Su, Sy = c._scalings(D12, D21)
-    Ps = control.ss(A, np.hstack([B1, B2 @ Su]), np.vstack([C1, Sy @ C2]),
+    _, (scale, _) = sla.matrix_balance(A, permute=False, separate=True)
+    T, Ti = np.diag(scale), np.diag(1 / scale)
+    Ps = control.ss(Ti @ A @ T, Ti @ np.hstack([B1, B2 @ Su]), np.vstack([C1, Sy @ C2]) @ T,
                     np.block([[D11, D12 @ Su], [Sy @ D21, Sy @ D22 @ Su]]))
     K = c._sb10fd(Ps, 3, n, d.gamma)
     slycot_K = control.ss(K.A, K.B @ Sy, Su @ K.C, Su @ K.D @ Sy)
     ours = control.ss(d.controller.A, d.controller.B, d.controller.C, d.controller.D)
     for f in (0.3, 1.0, 3.0, 10.0, 30.0, 100.0):
         a, b = ours(2j * np.pi * f), slycot_K(2j * np.pi * f)
-        assert np.abs(a - b).max() <= 0.02 * np.abs(b).max(), f
+        assert np.abs(a - b).max() <= 1e-3 * np.abs(b).max(), f

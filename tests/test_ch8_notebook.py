@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from railvib.thesis import ch8, rerun
+from railvib.thesis.leads import ch8 as leads8
 
 NOTEBOOK = Path(__file__).resolve().parents[1] / "chapters" / "ch8_centralized.ipynb"
 LEVEL = {False: 1.01, True: 1.01}
@@ -30,9 +31,9 @@ def _median_dev(printed, values, with_piezo):
 @pytest.mark.parametrize("with_piezo", [False, True], ids=["C_1", "C_2"])
 def test_central_controller_closer_to_table_8_3_than_lmi(p, cal, printed, with_piezo):
     m = LEVEL[with_piezo]
-    central = ch8.hinf_rms(p, cal, with_piezo, m)
-    lmi = ch8.hinf_rms(p, cal, with_piezo, m, route="lmi")
-    d = ch8.hinf_route_design(p, cal, with_piezo, m, route="lmi")
+    central = leads8.hinf_rms(p, cal, with_piezo, m)
+    lmi = leads8.hinf_rms(p, cal, with_piezo, m, route="lmi")
+    d = leads8.hinf_route_design(p, cal, with_piezo, m, route="lmi")
     assert d.method == "hinf_lmi" and np.any(np.asarray(d.controller.D))     # proper, not central
     assert _median_dev(printed, central, with_piezo) < \
         _median_dev(printed, lmi, with_piezo)
@@ -43,8 +44,8 @@ def test_central_controller_closer_to_table_8_3_than_lmi(p, cal, printed, with_p
 
 
 def test_central_rms_moves_with_the_level(p, cal):
-    variants = {m: ch8.hinf_rms(p, cal, False, m) for m in (1.003, 1.01, 1.02, 1.05)}
-    spread = ch8.hinf_route_spread(variants)
+    variants = {m: leads8.hinf_rms(p, cal, False, m) for m in (1.003, 1.01, 1.02, 1.05)}
+    spread = leads8.hinf_route_spread(variants)
     assert spread["acc_L"] > 0.5 and spread["acc_C"] > 0.3
     assert spread["defl_L"] < 0.1
 

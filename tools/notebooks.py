@@ -46,6 +46,14 @@ ROOT = Path(__file__).resolve().parents[1]
 CHAPTERS = ROOT / "chapters"
 EXECUTED = ROOT / "_build" / "executed"
 
+# One BLAS thread per kernel unless the caller chose otherwise (as dev.py
+# sets): two kernels run at once on two cores, and the digits of the
+# solver-limited entries (Table 8.4's LMI voltages move in the fourth digit
+# with the BLAS reduction order) are then the same whichever command runs
+# the chapters. Kernels inherit this environment.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
 #: Seconds a notebook may take, from kernel start to its last cell, on the
 #: project's 2-core machine with the other worker busy. A hang guard, not a
 #: benchmark (``benchmarks/bench_book.py`` measures): several times the

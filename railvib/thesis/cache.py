@@ -4,7 +4,8 @@ The calibrated constants (a root search over closed loops, seconds) and the
 scorecard rows (every printed entry recomputed, tens of seconds) depend only
 on the package's source. They are stored as JSON, keyed by a SHA-256 of every
 ``.py`` and ``.json`` file of the package: any edit of the code invalidates
-them, and so does another Python or numerical library version. The directory is ``$RAILVIB_CACHE`` if set, else ``~/.cache/railvib``;
+them, and so does another Python or numerical library version or BLAS thread
+setting. The directory is ``$RAILVIB_CACHE`` if set, else ``~/.cache/railvib``;
 ``RAILVIB_CACHE=off`` disables the cache (everything is recomputed).
 """
 
@@ -35,12 +36,17 @@ _LIBRARIES = ("numpy", "scipy", "control", "slycot", "cvxpy", "clarabel")
 
 @lru_cache(maxsize=None)
 def source_key() -> str:
-    """SHA-256 of the package's sources (paths and contents), the Python version
-    and the versions of the numerical libraries the results come from."""
+    """SHA-256 of the package's sources (paths and contents), the Python version,
+    the versions of the numerical libraries the results come from and the BLAS
+    thread settings."""
     import platform
     from importlib import metadata
 
     h = hashlib.sha256(platform.python_version().encode())
+    # The BLAS thread count changes the reduction order, hence the last
+    # digits of solver-limited results (the LMI of Table 8.4).
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        h.update(f"{var}={os.environ.get(var, '')}".encode())
     for lib in _LIBRARIES:
         try:
             h.update(f"{lib}=={metadata.version(lib)}".encode())

@@ -15,31 +15,27 @@ kN, V).
   (:func:`railvib.controllers.centralized.hinf_synthesis`; gamma_opt from
   the Riccati existence conditions,
   :func:`railvib.controllers.centralized.hinf_gamma_opt`). The thesis's own
-  route, an LMI controller (:func:`hinf_rms` with ``route="lmi"``),
-  reproduces the table worse at the same level (median deviation from the
-  printed rows), and the RMS of a sub-optimal controller moves by tens of
-  per cent with the level and by a part of that with the route
-  (tests/test_ch8_notebook.py), so the table pins down neither.
+  route, an LMI controller, and other levels and weight sets are leads
+  (:mod:`railvib.thesis.leads.ch8`): the RMS of a sub-optimal controller
+  moves with the level and with the route, so the table pins down neither
+  (the chapter measures how far; tests/test_ch8_notebook.py).
 * :func:`your_run`: the chapter's main numbers at the reader's knobs
   (:mod:`railvib.thesis.rerun` contract), Riccati routes only.
-* Table 8.4: the mixed H2/H-infinity MPC of section 8.5 (:mod:`railvib.mpc`)
-  with the printed tuning (gamma^2 = 1000, r_1 = 1e-8, r_2 = 1e-7, q_1 =
-  1/0.15^2, q_2 = 1/0.02^2, Ts = 1 ms), evaluated as the fixed gain of one
-  LMI solve (:func:`railvib.controllers.mpc.fixed_gain`) by the exact delayed covariance
-  of the sampled loop (:func:`railvib.controllers.mpc.sampled_rms`). This stands for the
-  receding-horizon law because the LMI's gain is the same at every state to
-  solver tolerance (median relative change 1e-3); a receding-horizon run of
-  2 s with a re-solve every 20 samples differs from the fixed gain by less
-  than 0.25 % in accelerations, deflections and forces and by about 0.8 % in
-  the voltages (tests/test_mpc_receding.py, one-mode model); the disturbance bound w-bar, not printed, does not
-  enter the gain at all (exact homogeneity, :mod:`railvib.mpc`), so nothing
-  is calibrated beyond the piezo constants. E8.5: state dimension.
-  Without piezo the deflections and forces miss (+18 to +62 %); with
-  piezo every printed value lies inside the 5-95 % range of the RMS of
-  5-10 s time-domain records of this loop (300 seeds), and the "without
-  piezo" left deflection (5.65 mm) and force (2.40 kN) lie below the 1st
-  percentile even of 5 s records, so record length alone does not explain
-  that row.
+* Table 8.4: the mixed H2/H-infinity MPC of section 8.5
+  (:mod:`railvib.controllers.mpc`) with the printed tuning (gamma^2 = 1000,
+  r_1 = 1e-8, r_2 = 1e-7, q_1 = 1/0.15^2, q_2 = 1/0.02^2, Ts = 1 ms),
+  evaluated as the fixed gain of one LMI solve
+  (:func:`railvib.controllers.mpc.fixed_gain`) by the exact delayed
+  covariance of the sampled loop (:func:`railvib.controllers.mpc.sampled_rms`).
+  This stands for the receding-horizon law because the LMI's gain is the
+  same at every state up to solver tolerance; a receding-horizon run is
+  checked against the fixed gain (tests/test_mpc_receding.py, one-mode
+  model). The disturbance bound w-bar, not printed, does not enter the gain
+  at all (exact homogeneity, :mod:`railvib.controllers.mpc`), so nothing is
+  calibrated beyond the piezo constants. E8.5: state dimension. Whether
+  record length explains the rows the model misses is a lead
+  (:func:`railvib.thesis.leads.ch8.record_rms_distribution`; the chapter
+  shows where the printed values fall among time records).
 
 Which entries depend on the calibrated piezo constants is found by the
 scorecard (perturbation), not assigned by row. The C_1 H-infinity
@@ -61,12 +57,11 @@ from ..controllers import centralized, mpc
 from ..params import VehicleParams, thesis_defaults
 from .printed.ch8 import PUBLISHED
 
-__all__ = ["PUBLISHED", "compute", "rms", "design", "record_rms_distribution",
-           "HINF_WEIGHT_SETS", "hinf_rms", "hinf_route_spread", "your_run", "YOUR_RUN_ROWS",
-           "hinf_route_design", "mpc_gain", "mpc_record_psd"]
+__all__ = ["PUBLISHED", "study", "compute", "rms", "design", "table_8_4", "your_run",
+           "YOUR_RUN_ROWS", "mpc_gain", "mpc_record_psd"]
 
-def _study(cal) -> tuple:
-    """What chapter 8 takes from the calibration: the piezo constants and
+def study(cal) -> tuple:
+    """``(piezo, configuration)``: what chapter 8 takes from the calibration: the piezo constants and
     configuration 3. Results are cached on these (not on the whole
     calibration), so a change of the K_1 weights recomputes nothing here."""
     return cal.piezo(), cal.configuration(3)
@@ -75,7 +70,7 @@ def _study(cal) -> tuple:
 def design(p: VehicleParams, cal, table: str, with_piezo: bool):
     """The centralized design behind Table 8.1, 8.2 or 8.3 (a
     :class:`railvib.controllers.design.Design`)."""
-    return _design(p, *_study(cal), table, bool(with_piezo))
+    return _design(p, *study(cal), table, bool(with_piezo))
 
 
 def _design(p, pz, cfg, table, with_piezo):
@@ -92,7 +87,7 @@ def table_8_4(p: VehicleParams, cal, n_modes: int = 2, gamma2: float = mpc.GAMMA
     """Table 8.4 from the fixed gain (one LMI solve per row) by the exact
     delayed covariance: ``{"without piezo"|"with piezo": {name: RMS}}`` in
     %g, mm, kN, V."""
-    return _table_8_4(p, *_study(cal), n_modes, gamma2)
+    return _table_8_4(p, *study(cal), n_modes, gamma2)
 
 
 @lru_cache(maxsize=None)
@@ -106,7 +101,7 @@ def _table_8_4(p, pz, cfg, n_modes, gamma2):
 
 def rms(p: VehicleParams, cal, table: str, with_piezo: bool) -> dict:
     """RMS (tables' units) of the loop behind one row of Tables 8.1-8.4."""
-    return _rms(p, *_study(cal), table, bool(with_piezo))
+    return _rms(p, *study(cal), table, bool(with_piezo))
 
 
 @lru_cache(maxsize=None)
@@ -129,7 +124,7 @@ def compute(p: VehicleParams, quantity: tuple, cal) -> float:
 def _table_8_4_gain(p: VehicleParams, cal, with_piezo: bool, n_modes: int = 2,
                     gamma2: float = mpc.GAMMA2):
     """``(lmi, F)``: the fixed gain behind one row of Table 8.4 (as :func:`table_8_4`)."""
-    return _gain(p, *_study(cal), bool(with_piezo), n_modes, gamma2)
+    return _gain(p, *study(cal), bool(with_piezo), n_modes, gamma2)
 
 
 @lru_cache(maxsize=None)
@@ -139,10 +134,11 @@ def _gain(p, pz, cfg, with_piezo, n_modes, gamma2):
     return lmi, mpc.fixed_gain(lmi).F
 
 
-def mpc_gain(p: VehicleParams, cal, with_piezo: bool):
-    """``(lmi, F)``: the :class:`mpc.MixedLMI` and fixed gain behind one row
-    of Table 8.4 (one LMI solve, cached)."""
-    return _table_8_4_gain(p, cal, bool(with_piezo))
+def mpc_gain(p: VehicleParams, cal, with_piezo: bool, n_modes: int = 2):
+    """``(lmi, F)``: the :class:`~railvib.controllers.mpc.MixedLMI` and fixed
+    gain behind one row of Table 8.4 (one LMI solve, cached); ``n_modes``
+    bending modes in the sampled model (Table 8.4: 2)."""
+    return _table_8_4_gain(p, cal, bool(with_piezo), n_modes)
 
 
 def mpc_record_psd(p: VehicleParams, cal, with_piezo: bool, duration: float = 200.0,
@@ -162,112 +158,6 @@ def mpc_record_psd(p: VehicleParams, cal, with_piezo: bool, duration: float = 20
     f, S = welch(np.vstack([run[o] for o in outputs]), fs=1.0 / lmi.plant.Ts,
                  nperseg=nperseg)
     return f, {o: S[i] for i, o in enumerate(outputs)}
-
-
-def record_rms_distribution(p: VehicleParams, cal, lengths=(5, 10, 20), seeds=range(100),
-                            with_piezo: bool = True, n_modes: int = 2) -> dict:
-    """Table 8.4 as the thesis computed it: RMS of finite time records.
-
-    The fixed-gain sampled loop of :func:`table_8_4` is run from rest
-    (x0 = 0, (8.53)) on the seeded random track (:func:`mpc.simulate_fixed`,
-    one run per seed, as long as the longest record) and each signal's RMS is
-    taken over the first ``L`` s for every ``L`` in ``lengths`` (no settling
-    time discarded, as a record that starts at x0 = 0).
-
-    Returns a dict with
-    ``records``: ``{L: {name: array (n_seeds,)}}`` record RMS (%g, mm, kN, V);
-    ``stationary``: ``{name: RMS}`` the exact covariance value (:func:`table_8_4`);
-    ``printed``: ``{name: value}`` the Table 8.4 row from :data:`PUBLISHED`;
-    ``percentile``: ``{L: {name: %}}`` the share of records (%) whose RMS is
-    below the printed value (0 or 100: outside every simulated record);
-    ``lengths``, ``seeds``, ``row``.
-    Raises ValueError for empty or non-positive ``lengths`` or empty ``seeds``.
-    """
-    import numpy as np
-    lengths = tuple(float(L) for L in lengths)
-    seeds = tuple(int(s) for s in seeds)
-    if not lengths or not all(L > 0 for L in lengths):
-        raise ValueError(f"lengths must be positive durations, got {lengths!r}")
-    if not seeds:
-        raise ValueError("seeds must not be empty")
-    lmi, F = _table_8_4_gain(p, cal, bool(with_piezo), n_modes)
-    names = mpc.MPC_OUTPUTS + list(lmi.plant.inputs)
-    n_len = [int(round(L / lmi.plant.Ts)) for L in lengths]
-    sq = {L: {nm: np.empty(len(seeds)) for nm in names} for L in lengths}
-    for j, seed in enumerate(seeds):
-        run = mpc.simulate_fixed(lmi, F, p, max(lengths), seed=seed)
-        for L, n in zip(lengths, n_len):
-            for nm in names:
-                sq[L][nm][j] = np.sqrt(np.mean(run[nm][:n] ** 2))
-    scale = mpc.to_display({nm: 1.0 for nm in names})
-    records = {L: {nm: sq[L][nm] * scale[nm] for nm in names} for L in lengths}
-    row = "with piezo" if with_piezo else "without piezo"
-    stationary = table_8_4(p, cal, n_modes)[row] if n_modes == 2 else \
-        mpc.sampled_rms(lmi, F, p)
-    printed = {e.quantity[-1]: e.thesis for e in PUBLISHED
-               if e.quantity[:3] == ("ch8_rms", "8.4", bool(with_piezo))}
-    percentile = {L: {nm: 100.0 * float(np.mean(records[L][nm] < printed[nm]))
-                      for nm in names if nm in printed} for L in lengths}
-    return {"records": records, "stationary": {nm: stationary[nm] for nm in names},
-            "printed": printed, "percentile": percentile, "lengths": lengths,
-            "seeds": seeds, "row": row}
-
-
-# ---------------------------------------------------------------------------
-# Table 8.3: LMI against central controller, two printed weight sets
-# ---------------------------------------------------------------------------
-
-#: The two printed H-infinity weight sets of section 8.4.1 (reading E8.4): the
-#: caption of Fig. 8.17 (used by the scorecard) and the text (which gives no
-#: k_z2; the caption's is used).
-HINF_WEIGHT_SETS = {"caption (Fig. 8.17)": centralized.HINF_CAPTION,
-                    "text (section 8.4.1)": centralized.HINF_TEXT}
-
-
-@lru_cache(maxsize=None)
-def _hinf(p: VehicleParams, pz, cfg, with_piezo: bool, margin: float, route: str, weights: str):
-    w = centralized.hinf_weights(p, **HINF_WEIGHT_SETS[weights])
-    central = centralized.hinf_design(p, w, with_piezo, pz, cfg, margin=margin)
-    if route == "central":
-        return central
-    if route != "lmi":
-        raise ValueError(f"route must be 'central' or 'lmi', got {route!r}")
-    return centralized.hinf_lmi_design(p, w, with_piezo, pz, cfg,
-                                       gamma=margin * central.gamma_opt)
-
-
-def hinf_route_design(p: VehicleParams, cal, with_piezo: bool, margin: float = 1.01,
-                      route: str = "central", weights: str = "caption (Fig. 8.17)"):
-    """The :class:`~railvib.controllers.design.Design` behind
-    :func:`hinf_rms` (same arguments; cached)."""
-    return _hinf(p, *_study(cal), bool(with_piezo), float(margin), route, weights)
-
-
-def hinf_rms(p: VehicleParams, cal, with_piezo: bool, margin: float = 1.01,
-             route: str = "central", weights: str = "caption (Fig. 8.17)") -> dict:
-    """RMS (tables' units) of one Table 8.3 row, ``C_1`` (``with_piezo``
-    False) or ``C_2``, with the controller at ``margin`` times the optimal
-    level gamma_opt of the Riccati bisection.
-
-    ``route="central"``: the central controller (slycot ``sb10fd``, what the
-    scorecard uses); ``"lmi"``: the LMI controller at the same level
-    (:func:`railvib.controllers.centralized.hinf_lmi_design`, one LMI solve,
-    cached for the session only). Both are checked by their closed-loop
-    H-infinity norm against the level; ``ArithmeticError`` if that fails.
-    ``weights`` names a set of :data:`HINF_WEIGHT_SETS`. The optimal level
-    gamma_opt is :func:`railvib.controllers.centralized.hinf_gamma_opt`
-    (Riccati existence conditions).
-    """
-    return centralized.design_rms(p, hinf_route_design(p, cal, with_piezo, margin, route,
-                                                       weights))
-
-
-def hinf_route_spread(values: dict) -> dict:
-    """``{output: (max - min) / min}`` over several RMS dicts ``{label: {output: RMS}}``:
-    how much the Table 8.3 numbers move between sub-optimal controllers."""
-    outs = [o for o in next(iter(values.values())) if all(o in v for v in values.values())]
-    return {o: max(v[o] for v in values.values()) / min(v[o] for v in values.values()) - 1
-            for o in outs}
 
 
 # ---------------------------------------------------------------------------
@@ -308,8 +198,8 @@ def your_run(*, speed_kmh: float = 198.0, track_roughness: float = _THESIS.track
 
     Returns a DataFrame, index the labels of :data:`YOUR_RUN_ROWS`, columns
     RMS ``acc_C (%g), acc_L (%g), acc_R (%g), u_L (kN), u_R (kN), V_1 (V)``
-    (V_1 is 0 for C_1, which does not drive the stacks). About 2-4 s
-    (cached per set of knobs).
+    (V_1 is 0 for C_1, which does not drive the stacks); cached per set of
+    knobs.
     """
     return _your_run(float(speed_kmh), float(track_roughness), float(k_u1), float(k_u2),
                      float(hinf_margin), float(mpc_gamma2)).copy()
