@@ -17,7 +17,7 @@
   labels the list entry "Zheng, n.d." instead of alpha's "Zhed.".
 * A module constant whose value does not fit on a line is documented
   without its value (the docstring says what it holds): the scorecard's
-  ``SOURCES`` would otherwise print every printed entry of the thesis into
+  ``PRINTED`` would otherwise print every printed entry of the thesis into
   the signature line.
 """
 

@@ -134,11 +134,11 @@ def test_cli_without_a_command_prints_usage():
 # --- the rules ----------------------------------------------------------------
 
 def test_strict_rule():
-    e = Published("T", "r", "c", 150.0, "rad/s", 0, ("x",), 4)
+    e = Published("T", "r", "c", 150.0, "rad/s", 0, ("delay",), 4)
     assert scorecard.strict_allowance(e) == pytest.approx(3.0)        # 2 %
-    e = Published("T", "r", "c", 0.2, "-", 1, ("x",), 4)
+    e = Published("T", "r", "c", 0.2, "-", 1, ("delay",), 4)
     assert scorecard.strict_allowance(e) == pytest.approx(0.1)        # one unit
-    e = Published("T", "r", "c", 2e-9, "V/V", decimals_of("2e-9"), ("x",), 5)
+    e = Published("T", "r", "c", 2e-9, "V/V", decimals_of("2e-9"), ("delay",), 5)
     assert e.decimals == 9
     assert scorecard.strict_allowance(e) == pytest.approx(1e-9)
     assert decimals_of("1.25e-13") == 15 and decimals_of("150") == 0 and decimals_of("0.2500") == 4
@@ -367,9 +367,13 @@ def test_stored_dependencies_match_a_fresh_perturbation_run():
     assert set(fresh) == set(stored)
 
     def tolerance(key):
-        # an LMI stopped at the solver's tolerance moves by ~2e-5 relative with any
-        # change of its inputs: 2e-3 in an elasticity measured with a 1 % perturbation
-        return 1e-2 if key.startswith(scorecard.SOLVER_LIMITED) else 1e-3
+        # an LMI stopped at the solver's tolerance moves with any change of its
+        # inputs, and with the BLAS thread count (1.2e-4 relative in Table 8.4's
+        # voltages between one and two threads): up to SOLVER_NOISE in the entry
+        # and in its perturbed value, twice that over PERTURBATION in an elasticity
+        if key.startswith(scorecard.SOLVER_LIMITED):
+            return 2 * scorecard.SOLVER_NOISE / scorecard.PERTURBATION
+        return 1e-3
 
     differ = {k: (stored[k], fresh[k]) for k in stored if sorted(stored[k]) != sorted(fresh[k])
               or any(abs(fresh[k][c] - stored[k][c]) > tolerance(k) * max(1.0, abs(stored[k][c]))

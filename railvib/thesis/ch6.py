@@ -5,11 +5,6 @@ Every entry is an RMS under the thesis track (exact delayed covariance,
 vehicle (Table 6.1's first two rows) or a closed loop of
 :func:`railvib.controllers.loops.suspension_loop`.
 
-Column labels: Table 6.1 prints "centre, left, right"; for its controlled
-rows the values are in that order, for its passive rows the first two are
-left and centre (E3). Tables 6.2-6.5 print "Center, Left, Right" and hold
-the values in that order.
-
 Real actuators (Tables 6.4 and 6.5, reading E6.4): the "with real act."
 rows are computed with the actuator as a first-order lag on the force
 demand, without extension-velocity input, its corner the printed 230 of
@@ -21,15 +16,10 @@ skyhook accelerations where the thesis reports a small rise) is not judged
 against the tables: :func:`actuator_comparison`, :func:`force_ratios` and
 :func:`suspension_loops` show it beside the reading.
 
-Quantity keys (hashable tuples, understood by :func:`compute`):
-
-    ("passive_rms", flexible, output)                        (chapter 4's key)
-    ("ch6_rms", controller, plant_flexible, actuator, output)
-
-with ``controller`` one of ``("sky", c_b, c_1)`` or ``("lqg",
-design_flexible, q_1, q_2)``, ``actuator`` ``"ideal"``, ``"hydraulic"`` or
-``("lag", corner_rad_s)`` and ``output`` one of ``acc_L, acc_C, acc_R,
-defl_L, defl_R, u_L, u_R``.
+The printed numbers, their column labels and their quantity keys are data
+in :mod:`railvib.thesis.printed.ch6`; :func:`compute` understands the keys,
+and ``"hydraulic"`` as an actuator besides ``"ideal"`` and ``("lag",
+corner_rad_s)``.
 """
 
 from __future__ import annotations
@@ -43,16 +33,15 @@ from scipy.optimize import brentq
 
 from ..actuators import hydraulic
 from ..controllers import loops
-from ..signals import display_unit
 from ..controllers.lqg import lqg, Q1_DEFAULT, Q2_DEFAULT
 from ..controllers.skyhook import skyhook
 from ..model import vehicle
 from ..params import VehicleParams
 from . import ch4, ch5
 from .rerun import THESIS_ROUGHNESS, THESIS_SPEED_KMH, operating_point
-from .printed import MODEL_READINGS
-from .printed.ch4 import RIGID_REPRINTED_OTHERWISE, RMS_OUTPUTS
 from .printed import Published
+from .printed.ch6 import (ACTUATOR_TABLES, IDEAL_ROW, LAG_ACTUATOR, LAG_READING, PUBLISHED,
+                          REAL_ROW)
 
 __all__ = ["PUBLISHED", "compute", "controller", "ACTUATOR_TABLES", "LagCandidate",
            "LAG_CORNER_CANDIDATES", "LAG_CORNER", "LAG_ACTUATOR", "LAG_READING",
@@ -60,99 +49,9 @@ __all__ = ["PUBLISHED", "compute", "controller", "ACTUATOR_TABLES", "LagCandidat
            "lag_window", "candidate_fits", "actuator_comparison", "suspension_loops",
            "force_ratios", "unity_band", "your_run"]
 
-PUBLISHED: list[Published] = []
 
-# Table 6.1, passive rows. Printed column order: centre, left, right; the
-# values are in fact left, centre, right (E3), so each printed column is
-# compared with the output it really holds.
-_T61_PASSIVE_LABELS = ["Acceleration centre", "Acceleration left", "Acceleration right",
-                       "Susp. Def. left", "Susp. Def. right"]
-_T61_PASSIVE = {"G_r (passive)": (False, [2.68, 1.66, 3.41, 7.81, 11.34]),
-                "G (passive)": (True, [3.04, 3.04, 3.75, 7.8, 11.35])}
-for _row, (_flex, _values) in _T61_PASSIVE.items():
-    for (_out, _unit), _label, _value in zip(RMS_OUTPUTS, _T61_PASSIVE_LABELS, _values):
-        _d = 1 if (_flex and _out == "defl_L") else 2
-        _notes = MODEL_READINGS + ("E1",) + (("E3",) if _out in ("acc_L", "acc_C") else ())
-        if not _flex and _out in RIGID_REPRINTED_OTHERWISE:
-            _notes += ("E2",)
-        PUBLISHED.append(Published("Table 6.1", _row, _label, _value, _unit, _d,
-                                   ("passive_rms", _flex, _out), 6, _notes))
-
-_OUTPUTS = ["acc_C", "acc_L", "acc_R", "defl_L", "defl_R", "u_L", "u_R"]
-
-
-def _unit(output):
-    return display_unit(output)
-
-
-def _notes(quantity):
-    _, ctrl, _, actuator, _ = quantity
-    notes = MODEL_READINGS + ("E1",)
-    if ctrl[0] == "lqg":
-        notes += ("E6.1", "E6.2")
-    if actuator == "hydraulic":
-        notes += ("E5.3", "E5.4", "E5.5")
-    if isinstance(actuator, tuple) and actuator[0] == "lag":
-        notes += (LAG_READING,)
-    return notes
-
-
-def _add(entries, table, row, labels, values, quantity_of, decimals=2):
-    for out, label, value in zip(_OUTPUTS, labels, values):
-        q = quantity_of(out)
-        entries.append(Published(table, row, label, value, _unit(out), decimals, q, 6,
-                                 _notes(q)))
-
-
-# Table 6.1, controlled rows; columns as printed (correct for these rows).
-_T61_LABELS = ["Acceleration centre", "Acceleration left", "Acceleration right",
-               "Susp. Def. left", "Susp. Def. right", "Act. forces left",
-               "Act. forces right"]
-_T61 = [
-    (6e4, 2.0, "6×10^4", False, [1.14, 1.86, 1.85, 8.19, 6.64, 1.94, 1.88]),
-    (6e4, 2.0, "6×10^4", True, [2.47, 2.21, 2.29, 8.19, 6.64, 1.94, 1.89]),
-    (6e4, 4.0, "6×10^4", False, [1.15, 1.69, 1.65, 9.11, 5.71, 2.42, 1.97]),
-    (6e4, 4.0, "6×10^4", True, [2.47, 2.07, 2.14, 9.11, 5.71, 2.42, 1.98]),
-    (12e4, 4.0, "12×10^4", False, [1.03, 1.41, 1.39, 11.09, 6.77, 3.52, 2.54]),
-    (12e4, 4.0, "12×10^4", True, [2.19, 1.76, 1.83, 11.09, 6.76, 3.52, 2.56]),
-]
-for c_b, c_1, cb_text, flex, values in _T61:
-    row = f"c_b={cb_text}, c_1={c_1:g}, {'G' if flex else 'G_r'} + K_sky"
-    _add(PUBLISHED, "Table 6.1", row, _T61_LABELS, values,
-         lambda out, c_b=c_b, c_1=c_1, flex=flex: ("ch6_rms", ("sky", c_b, c_1),
-                                                   flex, "ideal", out))
-
-_LQG_LABELS = ["Vertical Acc. Center", "Vertical Acc. Left", "Vertical Acc. Right",
-               "Susp. Def. Left", "Susp. Def. Right", "Act. Force Left",
-               "Act. Force Right"]
-
-# Table 6.2: K_rLQG (designed on the rigid model), q_1 = 1/0.1^2, q_2 = 1/0.012^2.
-_RIGID_LQG = ("lqg", False, Q1_DEFAULT, Q2_DEFAULT)
-for row, flex, values in (
-        ("K_rLQG + G_r", False, [0.35, 0.51, 0.53, 10.27, 10.69, 3.82, 3.97]),
-        ("K_rLQG + G", True, [0.46, 0.53, 0.57, 10.27, 10.70, 3.82, 3.97])):
-    _add(PUBLISHED, "Table 6.2", row, _LQG_LABELS, values,
-         lambda out, flex=flex: ("ch6_rms", _RIGID_LQG, flex, "ideal", out))
-
-# Table 6.3: K_LQG (flexible design model) on G, q_2 = 1/0.012^2, three q_1.
-for row, q_1, values in (
-        ("1/(0.20)^2", 1 / 0.20 ** 2, [0.53, 0.81, 0.86, 8.78, 9.20, 3.16, 3.33]),
-        ("1/(0.15)^2", 1 / 0.15 ** 2, [0.45, 0.66, 0.71, 9.40, 9.84, 3.46, 3.62]),
-        ("1/(0.10)^2", 1 / 0.10 ** 2, [0.36, 0.50, 0.54, 10.33, 10.79, 3.87, 4.02])):
-    _add(PUBLISHED, "Table 6.3", row, _LQG_LABELS, values,
-         lambda out, q_1=q_1: ("ch6_rms", ("lqg", True, q_1, Q2_DEFAULT), True,
-                               "ideal", out))
-
-# Tables 6.4 and 6.5: G + K_sky (c_b = 12e4, c_1 = 4) and G + K_LQG (q_1 =
-# 1/0.1^2), ideal vs "real" actuators.
-
-#: Controller of each real-actuator table (on the flexible vehicle G).
-ACTUATOR_TABLES = {"Table 6.4": ("sky", 12e4, 4.0),
-                   "Table 6.5": ("lqg", True, Q1_DEFAULT, Q2_DEFAULT)}
-_IDEAL_ROW, _REAL_ROW = "with ideal act.", "with real act."
-
-#: Record of the lag reading of the real-actuator rows.
-LAG_READING = "E6.4"
+#: Columns of :func:`your_run`.
+_YOUR_RUN_COLUMNS = ["acc_C", "acc_L", "acc_R", "defl_L", "defl_R", "u_L", "u_R"]
 
 
 class LagCandidate(NamedTuple):
@@ -186,22 +85,11 @@ LAG_CORNER_CANDIDATES = {
 }
 #: Corner of the lag reading (rad/s): the printed bandwidth number read as rad/s.
 LAG_CORNER = LAG_CORNER_CANDIDATES[f"{_BW:g} rad/s"].corner
-#: Actuator key of the real-actuator rows.
-LAG_ACTUATOR = ("lag", LAG_CORNER)
+if LAG_ACTUATOR != ("lag", LAG_CORNER):       # the printed rows' key names this reading
+    raise RuntimeError(f"printed lag key {LAG_ACTUATOR} is not the reading's corner {LAG_CORNER}")
 #: Relative deviation every real-actuator entry must stay within for a corner
 #: to count as fitting (the scorecard's 2 %, without its last-digit floor).
 FIT_TOLERANCE = 0.02
-
-_T64_T65 = {
-    "Table 6.4": ((_IDEAL_ROW, "ideal", [2.19, 1.76, 1.83, 11.09, 6.76, 3.52, 2.56]),
-                  (_REAL_ROW, LAG_ACTUATOR, [2.26, 1.85, 1.93, 11.04, 6.77, 3.51, 2.57])),
-    "Table 6.5": ((_IDEAL_ROW, "ideal", [0.36, 0.50, 0.54, 10.33, 10.79, 3.87, 4.02]),
-                  (_REAL_ROW, LAG_ACTUATOR, [0.36, 0.55, 0.58, 10.33, 10.79, 3.87, 4.02])),
-}
-for table, table_rows in _T64_T65.items():
-    for row, act, values in table_rows:
-        _add(PUBLISHED, table, row, _LQG_LABELS, values,
-             lambda out, ctrl=ACTUATOR_TABLES[table], act=act: ("ch6_rms", ctrl, True, act, out))
 
 
 @lru_cache(maxsize=None)
@@ -251,7 +139,7 @@ def compute(p: VehicleParams, quantity: tuple, cal=None) -> float:
 
 def real_rows(table: str | None = None) -> list[Published]:
     """The printed "with real act." entries (of one table, or of both)."""
-    return [e for e in PUBLISHED if e.table in ACTUATOR_TABLES and e.row == _REAL_ROW
+    return [e for e in PUBLISHED if e.table in ACTUATOR_TABLES and e.row == REAL_ROW
             and (table is None or e.table == table)]
 
 
@@ -402,4 +290,4 @@ def your_run(*, speed_kmh: float = THESIS_SPEED_KMH, track_roughness: float = TH
                                                            lag_corner=lag_corner)}
     rows = {"passive": {**assess.to_display(assess.rms(G, p)), "u_L": 0.0, "u_R": 0.0}}
     rows |= {name: loops.rms_display(cl, p) for name, cl in loops_.items()}
-    return pd.DataFrame(rows).T[_OUTPUTS]
+    return pd.DataFrame(rows).T[_YOUR_RUN_COLUMNS]

@@ -64,18 +64,19 @@ from functools import lru_cache
 from pathlib import Path
 
 from ..params import VehicleParams, thesis_defaults
-from . import calibrations, ch4, ch5, ch6, ch7, ch8, ch9, errata, rows as scorecard_rows
-from .printed import Published
+from . import calibrations, errata, rows as scorecard_rows
+from .evaluate import evaluate
+from .printed import Published, ch4, ch5, ch6, ch7, ch8, ch9
 
-__all__ = ["SOURCES", "CLASSES", "published", "reproduce", "dependencies", "entries",
+__all__ = ["PRINTED", "CLASSES", "published", "reproduce", "dependencies", "entries",
            "headline", "format_table", "format_headline", "strict_allowance",
            "constant_uncertainties", "allowance", "allowed_deviation", "DEPENDENCIES_FILE", "PERTURBATION",
-           "THRESHOLD", "IDENTICAL_SHARE", "SOLVER_LIMITED"]
+           "THRESHOLD", "IDENTICAL_SHARE", "SOLVER_LIMITED", "SOLVER_NOISE"]
 
-#: (printed entries, compute(p, quantity, cal)) of each chapter module.
-SOURCES = [(ch4.PUBLISHED, ch4.compute), (ch5.PUBLISHED, ch5.compute),
-           (ch6.PUBLISHED, ch6.compute), (ch7.PUBLISHED, ch7.compute),
-           (ch8.PUBLISHED, ch8.compute), (ch9.PUBLISHED, ch9.compute)]
+#: The printed entries of each chapter (:mod:`railvib.thesis.printed`), in
+#: thesis order; :func:`railvib.thesis.evaluate.evaluate` computes each.
+PRINTED = [ch4.PUBLISHED, ch5.PUBLISHED, ch6.PUBLISHED, ch7.PUBLISHED, ch8.PUBLISHED,
+           ch9.PUBLISHED]
 
 DEPENDENCIES_FILE = Path(__file__).with_name("dependencies.json")
 #: Relative size of the perturbation of each constant.
@@ -92,27 +93,29 @@ IDENTICAL_SHARE = 1e-3
 #: (tests/test_roundoff.py); their elasticities carry that noise divided by
 #: :data:`PERTURBATION`. Key prefixes.
 SOLVER_LIMITED = ("Table 8.4 |", "Table 9.1 | MPC |")
+#: Relative change below which a solver-limited entry is not counted as
+#: depending on a constant: the LMI's stopping point also moves with the BLAS
+#: thread count and the CPU (the reduction order), by more than
+#: :data:`THRESHOLD`, so their dependencies are read with this coarser floor.
+SOLVER_NOISE = 5e-4
 #: The classes of :func:`entries`, each entry in exactly one.
 CLASSES = scorecard_rows.CLASSES
 
 
 def published(chapters=None) -> list[Published]:
     """Every printed entry, in thesis order (optionally of some chapters)."""
-    out = [e for pub, _ in SOURCES for e in pub]
+    out = [e for pub in PRINTED for e in pub]
     keys = [e.key for e in out]
     if len(set(keys)) != len(keys):
         raise RuntimeError("scorecard keys are not unique")
     return [e for e in out if chapters is None or e.chapter in chapters]
 
 
-_COMPUTE = {id(e): compute for pub, compute in SOURCES for e in pub}
-
-
 def reproduce(p: VehicleParams, cal, entries_=None) -> dict:
     """``{key: reproduced value}`` of the printed entries (all by default)."""
     values = {}
     for e in published() if entries_ is None else entries_:
-        values[e.key] = float(_COMPUTE[id(e)](p, e.quantity, cal))
+        values[e.key] = evaluate(e.quantity, p, cal)
     return values
 
 
@@ -123,7 +126,8 @@ def dependencies(p: VehicleParams | None = None, cal=None, progress: bool = Fals
     Each constant of :data:`railvib.thesis.calibrations.CONSTANTS` is
     multiplied by ``1 + PERTURBATION`` (the others held) and every entry
     recomputed; an entry depends on the constant if its relative change
-    exceeds :data:`THRESHOLD`, and its elasticity is that change divided by
+    exceeds :data:`THRESHOLD` (:data:`SOLVER_NOISE` for the entries of
+    :data:`SOLVER_LIMITED`), and its elasticity is that change divided by
     ``PERTURBATION`` (an entry printed as zero: the absolute change).
     """
     p = thesis_defaults() if p is None else p
@@ -138,7 +142,8 @@ def dependencies(p: VehicleParams | None = None, cal=None, progress: bool = Fals
         moved = reproduce(p, calibrations.perturbed(cal, name, 1 + PERTURBATION))
         for k, v in base.items():
             scale = abs(v) if v != 0 else 1.0
-            if abs(moved[k] - v) > THRESHOLD * scale:
+            floor = SOLVER_NOISE if k.startswith(SOLVER_LIMITED) else THRESHOLD
+            if abs(moved[k] - v) > floor * scale:
                 deps[k][name] = round((moved[k] - v) / scale / PERTURBATION, 6)
     return deps
 

@@ -1,6 +1,6 @@
 """Chapter 8's leads: what the printed Tables 8.3 and 8.4 leave open.
 
-None changes how the scorecard computes an entry (:mod:`railvib.thesis.ch8`
+None changes how the scorecard computes an entry (``railvib.thesis.ch8``
 does); the chapter shows what each lead finds.
 
 * Table 8.3 (readings E8.4, E8.6): the H-infinity controllers are not
@@ -95,7 +95,7 @@ def record_rms_distribution(p: VehicleParams, cal, lengths=(5, 10, 20), seeds=ra
                             with_piezo: bool = True, n_modes: int = 2) -> dict:
     """Table 8.4 as the thesis computed it: RMS of finite time records.
 
-    The fixed-gain sampled loop of :func:`~railvib.thesis.ch8.table_8_4` is run from rest
+    The fixed-gain sampled loop of ``railvib.thesis.ch8.table_8_4`` is run from rest
     (x0 = 0, (8.53)) on the seeded random track (:func:`railvib.controllers.mpc.simulate_fixed`,
     one run per seed, as long as the longest record) and each signal's RMS is
     taken over the first ``L`` s for every ``L`` in ``lengths`` (no settling
@@ -104,7 +104,7 @@ def record_rms_distribution(p: VehicleParams, cal, lengths=(5, 10, 20), seeds=ra
     Returns a dict with
     ``records``: ``{L: {name: array (n_seeds,)}}`` record RMS (%g, mm, kN, V);
     ``stationary``: ``{name: RMS}`` the exact covariance value
-    (:func:`~railvib.thesis.ch8.table_8_4`);
+    (``railvib.thesis.ch8.table_8_4``);
     ``printed``: ``{name: value}`` the Table 8.4 row as printed;
     ``percentile``: ``{L: {name: %}}`` the share of records (%) whose RMS is
     below the printed value (0 or 100: outside every simulated record);
