@@ -782,8 +782,8 @@ def rms_time(sys, p: VehicleParams, outputs=None, duration: float = 1000.0,
     The time-domain method of thesis section 3.4. The first `settle` seconds
     are discarded so that the start from rest does not bias the estimate. The
     record is processed in chunks of `chunk` samples, so long runs need
-    little memory. The statistical error falls as ``1/sqrt(duration)``: about
-    2 % on the suspension deflections at 1000 s, 0.6 % at 10 000 s.
+    little memory. The statistical error falls as ``1/sqrt(duration)``
+    (chapter 3 measures it against the exact covariance).
 
     Parameters
     ----------

@@ -160,7 +160,7 @@ __all__ = ["MPC_OUTPUTS", "TS", "GAMMA2", "R1", "R2", "Q1", "Q2", "LMIError",
            "discrete_model", "weighted_plant", "central_gain", "gamma_min",
            "MixedLMI", "mixed_lmi", "MPCStep", "delayed_covariance", "sampled_rms",
            "sampled_loop", "simulate_fixed", "rms_time", "simulate_mpc", "RecedingLaw", "MPCRun", "fixed_gain",
-           "representative_state", "fixed_gain_design"]
+           "representative_state", "fixed_gain_design", "SOLVER_OPTIONS"]
 
 #: Output order of (8.40).
 MPC_OUTPUTS = ["acc_C", "acc_L", "acc_R", "defl_L", "defl_R"]
@@ -173,7 +173,9 @@ R1, R2 = 1e-8, 1e-7
 #: Output weights q_1 ((s^2/m)^2) and q_2 (1/m^2) of (8.55), tuning of section 8.5.4.
 Q1, Q2 = 1 / 0.15 ** 2, 1 / 0.02 ** 2
 
-_SOLVER_OPTS = dict(max_threads=1, tol_gap_abs=1e-7, tol_gap_rel=1e-7, tol_feas=1e-7)
+#: Clarabel's settings for every LMI of the MPC modules (one thread; gap and
+#: feasibility tolerances of 1e-7).
+SOLVER_OPTIONS = dict(max_threads=1, tol_gap_abs=1e-7, tol_gap_rel=1e-7, tol_feas=1e-7)
 
 
 class LMIError(ArithmeticError):
@@ -512,7 +514,7 @@ class MixedLMI:
         self._gw.value = c * math.sqrt(self.gamma2) * self.wbar
         t0 = time.perf_counter()
         try:
-            self.problem.solve(solver=cp.CLARABEL, **_SOLVER_OPTS)
+            self.problem.solve(solver=cp.CLARABEL, **SOLVER_OPTIONS)
         except cp.error.SolverError as exc:
             raise LMIError(f"Clarabel failed on the mixed H2/Hinf LMI: {exc}") from exc
         seconds = time.perf_counter() - t0

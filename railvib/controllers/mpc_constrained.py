@@ -189,7 +189,7 @@ from ..params import VehicleParams
 from ..setup import DEFLECTION_PEAK_FACTOR, DEFLECTION_RMS_LIMIT, Limits
 from . import sampled
 from .mpc import (MPC_OUTPUTS, GAMMA2, LMIError, MixedLMI, MPCStep, delayed_covariance,
-                  _SOLVER_OPTS)
+                  SOLVER_OPTIONS)
 
 __all__ = ["FORCE_MAX", "VOLTAGE_MAX", "DEFLECTION_RMS_LIMIT", "DEFLECTION_PEAK_FACTOR",
            "DEFLECTION_MAX", "Bounds", "constraint_bounds",
@@ -538,7 +538,7 @@ class ConstrainedLMI:
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", UserWarning)   # inaccurate: checked below
-                self.problem.solve(solver=cp.CLARABEL, **_SOLVER_OPTS)
+                self.problem.solve(solver=cp.CLARABEL, **SOLVER_OPTIONS)
         except cp.error.SolverError as exc:
             return None, f"Clarabel failed: {exc}"
         status = self.problem.status

@@ -1,7 +1,7 @@
 """A small disk cache for the thesis layer's slow, deterministic results.
 
-The calibrated constants (a root search over closed loops, seconds) and the
-scorecard rows (every printed entry recomputed, tens of seconds) depend only
+The calibrated constants (a root search over closed loops) and the
+scorecard rows (every printed entry recomputed) depend only
 on the package's source. They are stored as JSON, keyed by a SHA-256 of every
 ``.py`` and ``.json`` file of the package: any edit of the code invalidates
 them, and so does another Python or numerical library version or BLAS thread

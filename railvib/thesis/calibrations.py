@@ -41,7 +41,7 @@ trial lever arm (:func:`fit`).
 Examples
 --------
 >>> from railvib.thesis import calibrations
->>> cal = calibrations.thesis()          # fitted once per process (~4 s)
+>>> cal = calibrations.thesis()          # fitted once per process (or read from the cache)
 >>> cal.piezo().is_complete
 True
 """

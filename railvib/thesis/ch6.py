@@ -152,7 +152,7 @@ def actuator_rms(p: VehicleParams, table: str, actuator) -> dict:
 def lag_deviations(p: VehicleParams, corner: float) -> dict:
     """``{key: (computed - printed) / printed}`` of the fourteen real-actuator
     entries with lag actuators of corner ``corner`` (rad/s)."""
-    return {e.key: actuator_rms(p, e.table, ("lag", float(corner)))[e.quantity[-1]]
+    return {e.key: actuator_rms(p, e.table, ("lag", float(corner)))[e.quantity.output]
             / e.thesis - 1.0 for e in real_rows()}
 
 
@@ -208,7 +208,7 @@ def actuator_comparison(p: VehicleParams) -> list[dict]:
     """
     out = []
     for e in real_rows():
-        o = e.quantity[-1]
+        o = e.quantity.output
         vals = {name: actuator_rms(p, e.table, act)[o] for name, act in
                 (("ideal", "ideal"), ("lag", LAG_ACTUATOR), ("physical", "hydraulic"))}
         out.append({"table": e.table, "column": e.column, "unit": e.unit, "printed": e.thesis,

@@ -118,14 +118,14 @@ RECORDS: tuple[Record, ...] = (
        basis="forced", anchor="the MATLAB call lqr(A, B, Q, R, N) quoted in the thesis and (4.52)'s state order"),
     _R("E6.4", "reading", "Tables 6.4-6.5, 'with real act.': the rows match an actuator "
        "that is a first-order lag on the force demand with no extension-velocity input, "
-       "its corner the '230' of section 5.1.6 read as rad/s (36.6 Hz), not the chapter-5 "
-       "force loop. Chosen after the fact among three candidates (230 Hz: worst entry "
-       "7.4 %; 230 rad/s: 1.4 %; the 294 rad/s bore-chamber pole: 2.0 %); every corner "
-       "from about 222 to 293 rad/s (35.4-46.6 Hz) keeps all fourteen entries within "
-       "2 %; with the physical actuator (coupling connected) the skyhook accelerations "
-       "fall 15-22 % below their ideal-actuator values instead of rising", "lag actuator at 230 rad/s for these rows; "
+       "its corner the '230' of section 5.1.6 read as rad/s, not the chapter-5 force "
+       "loop. Chosen after the fact among three candidates, of which it fits best "
+       "(chapter 6 computes each candidate's worst entry and the window of corners "
+       "that keeps all fourteen entries within 2 %); with the physical actuator "
+       "(coupling connected) the skyhook accelerations fall below their "
+       "ideal-actuator values instead of rising", "lag actuator at 230 rad/s for these rows; "
        "the physical actuator shown beside them as the project's own analysis",
-       basis="chosen", anchor="three readings of section 5.1.6's '230': 230 Hz, 230 rad/s, the 294 rad/s bore-chamber pole"),
+       basis="chosen", anchor="three readings of section 5.1.6's '230': 230 Hz, 230 rad/s, the bore-chamber pole of the Table B.1 actuator"),
     _R("E7.1", "reading", "K_1's regulator ignores the voltage feedthrough D_12 of "
        "(7.3): Table 7.1's frequencies rise with the damping, the exact expansion "
        "lowers them", "Q = C_2' Q_y C_2, R = R_0, N = 0 ('state_only')",

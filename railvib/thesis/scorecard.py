@@ -89,8 +89,8 @@ IDENTICAL_SHARE = 1e-3
 #: Entries whose value comes out of an LMI solved to the convex solver's
 #: stopping tolerance (Table 8.4's fixed MPC gain, and chapter 9's MPC row
 #: built on it): any change of the inputs, even at round-off level, moves the
-#: solver's stopping point and with it these values, by about 2e-5 relative
-#: (tests/test_roundoff.py); their elasticities carry that noise divided by
+#: solver's stopping point and with it these values (tests/test_roundoff.py
+#: bounds how far); their elasticities carry that noise divided by
 #: :data:`PERTURBATION`. Key prefixes.
 SOLVER_LIMITED = ("Table 8.4 |", "Table 9.1 | MPC |")
 #: Relative change below which a solver-limited entry is not counted as
@@ -253,7 +253,7 @@ def _rows(p, cal, deps) -> list[dict]:
             status = "ok" if abs(deviation) <= allow["total"] else "miss"
             if dup is None and not e.derived and e.echo is None:
                 identical = next((f.key for f, w in predictions if f.unit == e.unit
-                                  and f.quantity[-1] == e.quantity[-1]
+                                  and f.quantity[-1] == e.quantity[-1]    # same signal or part
                                   and abs(w - value) <= IDENTICAL_SHARE * min(
                                       strict_allowance(f), strict_allowance(e))), None)
             klass = ("reprint" if dup or identical else "echo" if e.echo

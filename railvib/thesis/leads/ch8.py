@@ -131,8 +131,8 @@ def record_rms_distribution(p: VehicleParams, cal, lengths=(5, 10, 20), seeds=ra
     row = "with piezo" if with_piezo else "without piezo"
     stationary = table_8_4(p, cal, n_modes)[row] if n_modes == 2 else \
         mpc.sampled_rms(lmi, F, p)
-    printed = {e.quantity[-1]: e.thesis for e in PUBLISHED
-               if e.quantity[:3] == ("ch8_rms", "8.4", bool(with_piezo))}
+    printed = {e.quantity.output: e.thesis for e in PUBLISHED
+               if e.quantity.table == "8.4" and e.quantity.with_piezo == bool(with_piezo)}
     percentile = {L: {nm: 100.0 * float(np.mean(records[L][nm] < printed[nm]))
                       for nm in names if nm in printed} for L in lengths}
     return {"records": records, "stationary": {nm: stationary[nm] for nm in names},
