@@ -29,6 +29,9 @@ parts:
           - file: chapters/api/controllers_decentralized
           - file: chapters/api/controllers_centralized
           - file: chapters/api/controllers_mpc
+          - file: chapters/api/controllers_mpc_constrained
+          - file: chapters/api/controllers_mpc_realtime
           - file: chapters/api/studies
+          - file: chapters/api/thesis_printed
           - file: chapters/api/thesis_record
           - file: chapters/api/thesis_chapters

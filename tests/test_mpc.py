@@ -158,7 +158,7 @@ def test_covariance_rms_matches_time_domain(p, sysd, step):
     # 2000 s: the scatter of the time-domain RMS over seeds is 2-3 % (one
     # standard deviation) at 200 s, ~0.7-0.9 % at 2000 s, so 3 % is > 3 sigma
     exact = mpc.sampled_rms(sysd, step.F, p)
-    sim = mpc.rms_time(sysd, step.F, p, duration=2000.0, seed=0)
+    sim = mpc.record_rms(sysd, step.F, p, duration=2000.0, seed=0)
     for k in exact:
         assert sim[k] == pytest.approx(exact[k], rel=0.03), k
 

@@ -159,7 +159,7 @@ from ..track import random_track, white_noise_intensity
 __all__ = ["MPC_OUTPUTS", "TS", "GAMMA2", "R1", "R2", "Q1", "Q2", "LMIError",
            "discrete_model", "weighted_plant", "central_gain", "gamma_min",
            "MixedLMI", "mixed_lmi", "MPCStep", "delayed_covariance", "sampled_rms",
-           "sampled_loop", "simulate_fixed", "rms_time", "simulate_mpc", "RecedingLaw", "MPCRun", "fixed_gain",
+           "sampled_loop", "simulate_fixed", "record_rms", "simulate_mpc", "RecedingLaw", "MPCRun", "fixed_gain",
            "representative_state", "fixed_gain_design", "SOLVER_OPTIONS"]
 
 #: Output order of (8.40).
@@ -701,8 +701,8 @@ def simulate_fixed(sysd, F, p: VehicleParams, duration: float, seed: int = 0,
     return out
 
 
-def rms_time(sysd, F, p: VehicleParams, duration: float = 2000.0, seed: int = 0,
-             settle: float = 20.0, chunk: int = 200_000) -> dict:
+def record_rms(sysd, F, p: VehicleParams, duration: float = 2000.0, seed: int = 0,
+               settle: float = 20.0, chunk: int = 200_000) -> dict:
     """RMS of the fixed-gain loop from a simulation on the seeded random track
     (:func:`simulate_fixed`, processed in chunks of ``chunk`` samples so long
     records need little memory), after discarding ``settle`` s; display
