@@ -33,7 +33,8 @@ The records
 :data:`ROUGH_FACTOR` times the thesis's roughness, seed :data:`ROUGH_SEED`:
 a record on which clipping the unconstrained law passes the per-sample
 deflection bound of :mod:`railvib.controllers.mpc_constrained` (on the
-thesis's track it does not); chapter 8 counts how many samples it passes
+thesis's track it does not); the book's page "Beyond chapter 8: constraints and
+real time" counts how many samples it passes
 there and runs the same laws on the thesis's track, and
 ``benchmarks/bench_mpc.py`` on other seeds.
 

@@ -145,7 +145,7 @@ E_i be invariant under F_{i+1}; it is checked off line per pair
 (:attr:`OfflineMPC.pair_ok`) and the law interpolates only where it holds,
 unless ``interpolate="always"`` (every pair: the input bounds still hold by
 convexity, invariance is then not guaranteed). On the thesis model the
-condition fails for the pairs tried (chapter 8 shows the table): the inner
+condition fails for the pairs tried (the page "Beyond chapter 8" shows it): the inner
 gains are the more aggressive ones and do not keep the larger ellipsoids.
 Outside E_1 (no guarantee is possible there) the law applies ``F_1 x /
 sqrt(x' Q_1^-1 x)``, the input of E_1 at the state's radial projection onto
@@ -639,7 +639,8 @@ def default_direction(lmi: MixedLMI, p: VehicleParams, states=None) -> np.ndarra
     The two can differ much on a rough track, where the clipped loop's
     states are far from the stationary covariance of the unconstrained
     loop; an off-line law is only as good as the direction its ellipsoids
-    are built along (chapter 8 builds them along the clipped loop's states).
+    are built along (the page "Beyond chapter 8" builds them along the
+    clipped loop's states).
     """
     if states is None:
         S = delayed_covariance(lmi.A + lmi.B2 @ lmi.F_inf, lmi.B1, p, lmi.Ts)
