@@ -11,7 +11,7 @@ parts:
       - file: chapters/ch8_centralized
       - file: chapters/ch9_conclusions
       - file: chapters/ch10_beyond
-      - file: chapters/ch8_realtime
+      - file: chapters/mpc_realtime
       - file: chapters/benchmark
       - file: chapters/explore
   - caption: Reproduction
