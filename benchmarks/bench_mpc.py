@@ -175,15 +175,16 @@ def main():
     print(df12[["exceedances", "peak_defl", "acc_C"]].round(2).to_string())
 
     # the line
-    fast = rough_df[rough_df["step_median_ms"] <= 0.1].drop(index=["passive"], errors="ignore")
+    fast = rough_df[rough_df["step_median_ms"] <= 1e3 * cmp.REAL_TIME_STEP].drop(
+        index=["passive"], errors="ignore")
     fast = fast[~fast.index.str.startswith("clipping")].copy()
     fast["seed_exceedances"] = [seed_totals.get(i, np.inf) for i in fast.index]
     best_name = fast.sort_values(["exceedances", "seed_exceedances", "demanded_over",
                                   "share_of_clipping"],
                                  ascending=[True, True, True, False]).index[0]
-    print(f"\nreal-time candidates (median step <= 0.1 ms), ranked by exceedances on the rough "
-          f"record, then over the {args.seeds} seeds, then demanded inputs beyond a bound, "
-          f"then share:")
+    print(f"\nreal-time candidates (median step <= {1e3 * cmp.REAL_TIME_STEP:g} ms), ranked by "
+          f"exceedances on the rough record, then over the {args.seeds} seeds, then demanded "
+          f"inputs beyond a bound, then share:")
     print(fast[["exceedances", "seed_exceedances", "demanded_over", "share_of_clipping",
                 "step_median_ms"]].round(3).to_string())
     best = rough_df.loc[best_name]

@@ -182,6 +182,23 @@ def test_summary_counts_and_comfort_on_a_made_up_record(bounds):
     assert settled == pytest.approx(expect, rel=2e-2)
 
 
+def test_target_needs_all_four_criteria():
+    """meets_target: a row fails on any one of step time, share, exceedances
+    and demanded inputs, at the limits the target states."""
+    import pandas as pd
+    ms = 1e3 * cmp.REAL_TIME_STEP
+    good = {"step_median_ms": ms, "share_of_clipping": cmp.TARGET_SHARE,
+            "exceedances": 0, "demanded_over": 0}
+    rows = {"good": good,
+            "slow": {**good, "step_median_ms": 1.01 * ms},
+            "weak": {**good, "share_of_clipping": cmp.TARGET_SHARE - 0.1},
+            "passes": {**good, "exceedances": 1},
+            "asks": {**good, "demanded_over": 1}}
+    met = cmp.meets_target(pd.DataFrame.from_dict(rows, orient="index"))
+    assert met.to_dict() == {"good": True, "slow": False, "weak": False, "passes": False,
+                             "asks": False}
+
+
 def test_bad_arguments(lmi, bounds, qp):
     with pytest.raises(ValueError):
         mq.condense(lmi, bounds, blocks=(2, 4))

@@ -53,13 +53,18 @@ from ..params import VehicleParams
 from .mpc import MixedLMI
 from .sampled import LawRecord, PassiveLaw, simulate
 
-__all__ = ["ROUGH_FACTOR", "ROUGH_SEED", "COLUMNS", "simulate_law",
-           "wb_rms", "summarise", "compare", "for_display", "rough_track"]
+__all__ = ["ROUGH_FACTOR", "ROUGH_SEED", "COLUMNS", "REAL_TIME_STEP", "TARGET_SHARE",
+           "simulate_law", "wb_rms", "summarise", "compare", "for_display", "meets_target",
+           "rough_track"]
 
 #: The rough record's roughness as a multiple of the thesis's (module doc).
 ROUGH_FACTOR = 3.0
 #: The rough record's seed.
 ROUGH_SEED = 0
+#: The real-time target's median step in s, a tenth of the 1 ms sample.
+REAL_TIME_STEP = 1e-4
+#: The real-time target's least share of clipping's improvement (%).
+TARGET_SHARE = 90.0
 
 _G = 9.81
 
@@ -200,6 +205,31 @@ def for_display(df):
     """The summary columns of :func:`compare` under their display names
     (:data:`COLUMNS`), in that order."""
     return df[[c for c in COLUMNS if c in df.columns]].rename(columns=COLUMNS)
+
+
+def meets_target(df):
+    """Which rows of :func:`compare` meet the real-time target.
+
+    A law meets it on a record when its median step is within
+    :data:`REAL_TIME_STEP`, it keeps at least :data:`TARGET_SHARE` % of
+    clipping's improvement, no sample passes the deflection bound and it
+    never asks for an input beyond its bound. The step time is measured on
+    the machine that ran the record, so the answer for a law near the
+    limit differs between machines.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Rows of :func:`compare` (with ``share_of_clipping``).
+
+    Returns
+    -------
+    pandas.Series
+        Booleans indexed by law name.
+    """
+    return ((df["step_median_ms"] <= 1e3 * REAL_TIME_STEP)
+            & (df["share_of_clipping"] >= TARGET_SHARE)
+            & (df["exceedances"] == 0) & (df["demanded_over"] == 0))
 
 
 def compare(laws, lmi: MixedLMI, p: VehicleParams, duration: float, seed: int = 0,
