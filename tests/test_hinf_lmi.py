@@ -171,16 +171,14 @@ def _ncon(d):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("on", [False, True], ids=["C_1", "C_2"])
-def test_chapter_8_lmi_default_and_at_the_central_level(ch8_designs, on):
+def test_chapter_8_lmi_default(ch8_designs, on):
+    """The default call (1.01 x the LMI minimum) near gamma_opt, admissible;
+    the call at 1.01 gamma_opt is checked on the round-off copies below."""
     d = ch8_designs[on]
     P, ncon = d.plant, _ncon(d)
-    K, gamma = c.hinf_lmi(P, 3, ncon)                    # the default call: 1.01 x LMI minimum
+    K, gamma = c.hinf_lmi(P, 3, ncon)
     g_lmi = gamma / 1.01
     assert d.gamma_opt * (1 - LMI_BELOW) <= g_lmi <= d.gamma_opt * (1 + LMI_ABOVE["ch8"])
-    _assert_admissible(P, K, 3, ncon, gamma)
-    K, gamma = c.hinf_lmi(P, 3, ncon, gamma=1.01 * d.gamma_opt)
-    assert gamma == 1.01 * d.gamma_opt
-    assert np.any(np.asarray(K.D))                       # proper: not the central one
     _assert_admissible(P, K, 3, ncon, gamma)
 
 
@@ -227,4 +225,6 @@ def test_chapter_8_round_off(p, ch8_designs, on):
             assert rms[out] == pytest.approx(value, rel=1e-7), out
         if copy == 0:                    # one LMI reconstruction (the slow part)
             K, gamma = c.hinf_lmi(Pp, 3, ncon, gamma=1.01 * gopt)
+            assert gamma == 1.01 * gopt
+            assert np.any(np.asarray(K.D))                   # proper: not the central one
             _assert_admissible(Pp, K, 3, ncon, gamma)
