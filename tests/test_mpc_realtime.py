@@ -184,7 +184,8 @@ def test_summary_counts_and_comfort_on_a_made_up_record(bounds):
 
 def test_target_needs_all_four_criteria():
     """meets_target: a row fails on any one of step time, share, exceedances
-    and demanded inputs, at the limits the target states."""
+    and demanded inputs, at the limits the target states; without timing,
+    the slow row passes."""
     import pandas as pd
     ms = 1e3 * cmp.REAL_TIME_STEP
     good = {"step_median_ms": ms, "share_of_clipping": cmp.TARGET_SHARE,
@@ -194,9 +195,11 @@ def test_target_needs_all_four_criteria():
             "weak": {**good, "share_of_clipping": cmp.TARGET_SHARE - 0.1},
             "passes": {**good, "exceedances": 1},
             "asks": {**good, "demanded_over": 1}}
-    met = cmp.meets_target(pd.DataFrame.from_dict(rows, orient="index"))
-    assert met.to_dict() == {"good": True, "slow": False, "weak": False, "passes": False,
-                             "asks": False}
+    df = pd.DataFrame.from_dict(rows, orient="index")
+    assert cmp.meets_target(df).to_dict() == {"good": True, "slow": False, "weak": False,
+                                              "passes": False, "asks": False}
+    assert cmp.meets_target(df, timing=False).to_dict() == {
+        "good": True, "slow": True, "weak": False, "passes": False, "asks": False}
 
 
 def test_bad_arguments(lmi, bounds, qp):

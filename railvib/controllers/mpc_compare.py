@@ -207,29 +207,32 @@ def for_display(df):
     return df[[c for c in COLUMNS if c in df.columns]].rename(columns=COLUMNS)
 
 
-def meets_target(df):
+def meets_target(df, timing: bool = True):
     """Which rows of :func:`compare` meet the real-time target.
 
-    A law meets it on a record when its median step is within
-    :data:`REAL_TIME_STEP`, it keeps at least :data:`TARGET_SHARE` % of
-    clipping's improvement, no sample passes the deflection bound and it
-    never asks for an input beyond its bound. The step time is measured on
-    the machine that ran the record, so the answer for a law near the
-    limit differs between machines.
+    A law meets it on a record when it keeps at least :data:`TARGET_SHARE` %
+    of clipping's improvement, no sample passes the deflection bound, it
+    never asks for an input beyond its bound and its median step is within
+    :data:`REAL_TIME_STEP`. The first three parts are properties of the
+    simulated record; the step time is measured on the machine that ran it
+    and moves with what else runs there.
 
     Parameters
     ----------
     df : pandas.DataFrame
         Rows of :func:`compare` (with ``share_of_clipping``).
+    timing : bool
+        Include the step-time part (False: only the three parts that do not
+        depend on the machine).
 
     Returns
     -------
     pandas.Series
         Booleans indexed by law name.
     """
-    return ((df["step_median_ms"] <= 1e3 * REAL_TIME_STEP)
-            & (df["share_of_clipping"] >= TARGET_SHARE)
-            & (df["exceedances"] == 0) & (df["demanded_over"] == 0))
+    met = ((df["share_of_clipping"] >= TARGET_SHARE)
+           & (df["exceedances"] == 0) & (df["demanded_over"] == 0))
+    return met & (df["step_median_ms"] <= 1e3 * REAL_TIME_STEP) if timing else met
 
 
 def compare(laws, lmi: MixedLMI, p: VehicleParams, duration: float, seed: int = 0,
