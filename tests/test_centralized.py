@@ -174,10 +174,15 @@ def test_published_entries_are_well_formed(printed):
             errata.get(rid)                        # every note is a known record
         assert e.erratum is None
     # only the rows with piezo inputs can depend on the piezo constants; their
-    # voltages do (the dependencies are found by perturbation)
+    # voltages do (the dependencies are found by perturbation); Table 8.3's
+    # rows depend on their own calibrated level and not on the other's
     for e in PUBLISHED:
+        deps = set(printed.deps[e.key])
         if e.row in ("without piezo", "C_1"):
-            assert printed.deps[e.key] == {}, e.key
+            assert deps <= ({"hinf_level C_1"} if e.row == "C_1" else set()), e.key
+        if e.table == "Table 8.3" and e.quantity[-1].startswith("acc_"):
+            assert f"hinf_level {e.row}" in deps, e.key
+            assert f"hinf_level {'C_1' if e.row == 'C_2' else 'C_2'}" not in deps, e.key
         if e.quantity[-1].startswith("V_"):
             assert "lever_arm" in printed.deps[e.key], e.key
     with pytest.raises(KeyError):

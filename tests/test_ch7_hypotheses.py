@@ -19,8 +19,9 @@ def _rel(a, b):
 
 
 def test_records_are_hypotheses_named_on_their_entries():
-    for rid in ("E7.5", "E7.6", "E7.7"):
+    for rid in ("E7.5", "E7.6"):
         assert errata.get(rid).kind == "hypothesis"
+    assert errata.get("E7.7").kind == "reading" and errata.get("E7.7").basis == "forced"
     named = {(r["table"], r["row"]) for r in scorecard.entries(chapters=[7])
              if "E7.6" in r["hypotheses"]}
     assert named == set(leads7.MIXUPS)
@@ -69,14 +70,22 @@ def test_table_7_4_skyhook_row_keeps_the_printed_gains(cal):
     assert _rel(strong["acc_C"], centre["thesis"]) > 0.015
 
 
-def test_configuration_1_sensor_reading(rows):
-    """E7.7: sensors at the centre and above the bogies give Table 7.2's
-    configuration-1 voltages within 3 % (the collocated pairs: +11 %)."""
-    t72 = [r for r in rows if r["table"] == "Table 7.2" and "Voltages" in r["column"]]
-    assert len(t72) == 3
-    for r in t72:
-        assert _rel(r["under"], r["printed"]) < 0.03
-        assert _rel(r["model"], r["printed"]) > 0.10
+def test_configuration_1_sensor_reading(cal):
+    """E7.7: chapter 7's own placement (sensors at the centre and above the
+    bogies, (7.8)) gives Table 7.2's configuration-1 voltages within 3 %;
+    chapter 5's collocated pairs, with their weights refitted to Table 7.1,
+    give them 11 % high."""
+    from railvib.controllers import decentralized as dc, structural_damping as sd
+    p = thesis_defaults()
+    rows = {r["key"]: r for r in scorecard.entries(chapters=[7])}
+    collocated, pz = cal.configuration(1), cal.piezo()
+    assert cal.k1_configuration(1).sensors != collocated.sensors
+    q = sd.fit_weight(p, collocated, pz, leads7._damping(1))
+    other = dc.decentralized_rms(p, collocated, None, q, pz)
+    for out, label in (("V_1", "A1"), ("V_2", "A2"), ("V_3", "A3")):
+        r = rows[f"Table 7.2 | 1 | Piezo Act. Voltages {label}"]
+        assert _rel(r["reproduced"], r["thesis"]) < 0.03
+        assert _rel(other[out], r["thesis"]) > 0.10
 
 
 def test_still_unexplained_stay_misses():

@@ -40,14 +40,14 @@ def test_table_9_1_is_the_improvement_over_the_passive_vehicle(printed, strategy
 
 def test_derived_improvements_judged_by_the_strict_rule():
     """Chapter 9's percentages are judged by the strict rule alone: the H2 and
-    MPC rows and D_2 are within it; the H-infinity row (whose accelerations
-    miss Table 8.3) and D_1's sides are not."""
+    MPC rows, D_2 and the H-infinity row (at Table 8.3's calibrated levels)
+    are within it; D_1's sides are not, and their miss has a cause."""
     rows = scorecard.entries(chapters=[9])
     assert len(rows) == 18
     assert all(r["class"] == "derived" and not r["allowance"]["propagated"] for r in rows)
     miss = {(r["row"], r["column"]) for r in rows if r["status"] == "miss"}
-    assert {("H_inf", c) for c in ("Center (%)", "Left (%)", "Right (%)")} <= miss
-    assert {row for row, _ in miss} <= {"H_inf", "D_1"}
+    assert miss == {("D_1", "Left (%)"), ("D_1", "Right (%)")}
+    assert all(r["cause"]["kind"] == "unprinted" for r in rows if r["status"] == "miss")
 
 
 def test_unknown_strategy_raises(p, cal):

@@ -26,9 +26,9 @@ def test_config_3_rows_of_table_7_3(p, cal, printed):
         deps = printed.deps[e.key]
         if e.quantity[-1].startswith(("defl", "u_")):
             # K_1 does not move the deflections and forces: nothing calibrated,
-            # and the printed ones lie above G + K_sky's (hypothesis E7.5).
-            assert deps == {} and "E7.5" in e.notes
-            assert r["status"] == "miss", r
+            # and the printed ones lie above G + K_sky's (property erratum E7.8).
+            assert deps == {} and e.erratum == "E7.8"
+            assert r["status"] == "erratum", r
             assert abs(r["reproduced"] - e.thesis) <= 0.10 * abs(e.thesis), r    # a near miss
         else:
             assert deps, e.key
@@ -135,7 +135,8 @@ def test_errata_ids_are_declared():
     used = {n for e in PUBLISHED for n in e.notes} | {e.erratum for e in PUBLISHED if e.erratum}
     for rid in used:
         errata.get(rid)                           # KeyError for an unknown id
-    assert all(errata.get(e.erratum).kind == "erratum" for e in PUBLISHED if e.erratum)
+    assert all(errata.get(e.erratum).kind in ("erratum", "property")
+               for e in PUBLISHED if e.erratum)
     assert all(e.chapter == 7 for e in PUBLISHED)
     with pytest.raises(KeyError):
         errata.get("E7.99")

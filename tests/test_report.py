@@ -6,7 +6,7 @@ from railvib.thesis import report, scorecard
 
 
 def _row(row, column, thesis, reproduced, allowed, status, errata=(), readings=(),
-         chosen=(), depends_on=(), duplicate_of=None, derived=False):
+         chosen=(), depends_on=(), duplicate_of=None, derived=False, cause=None):
     deviation = reproduced - thesis
     klass = ("fitted" if status == "fitted" else "erratum" if status == "erratum" else
              "reprint" if duplicate_of else "derived" if derived else "prediction")
@@ -20,12 +20,14 @@ def _row(row, column, thesis, reproduced, allowed, status, errata=(), readings=(
             "class": klass, "readings": list(readings), "chosen_readings": list(chosen),
             "hypotheses": [], "errata": list(errata), "duplicate_of": duplicate_of,
             "identical_to": None, "echo_of": None, "derived": derived,
-            "counted": klass == "prediction"}
+            "counted": klass == "prediction", "rests_on": list(chosen),
+            "counterfactual": {c: {} for c in chosen}, "cause": cause}
 
 
 ROWS = [
     _row("a", "x", 1.0, 1.01, 0.02, "ok", readings=["E4"]),
-    _row("b", "x", 2.0, 3.0, 0.04, "miss", errata=["E1"]),
+    _row("b", "x", 2.0, 3.0, 0.04, "miss", errata=["E1"],
+         cause={"kind": "unexplained", "record": None, "why": "test"}),
     _row("a", "y", 5.0, 5.0, 0.1, "ok", duplicate_of="T | a | x"),
     _row("c", "y", 0.0, 1e-9, 1e-3, "fitted", depends_on=["gain_product"]),
     _row("d", "y", 4.0, 4.05, 0.08, "ok", readings=["E4", "E5.2"], chosen=["E5.2"]),
@@ -49,7 +51,7 @@ def test_scorecard_frame_and_counts():
     assert df["dev %"].isna().tolist() == [False, False, False, True, False]   # printed zero
     assert df["allowed %"].tolist()[:3] == pytest.approx([2.0, 2.0, 2.0])
     assert df["status"].tolist() == ["ok", "miss", "ok", "fitted", "ok"]
-    assert df["notes"].tolist() == ["E4", "E1", "", "", "E4, E5.2*"]    # chosen marked
+    assert df["notes"].tolist() == ["E4", "unexplained, E1", "", "", "E4, E5.2*"]   # cause first, chosen marked
     assert df["tier"].tolist() == ["ok (forced)", "miss", "reprint", "fitted", "ok (chosen)"]
     assert df["depends on"].tolist() == ["", "", "", "gain_product", ""]
     counts = report.status_counts(ROWS)
@@ -81,8 +83,18 @@ def test_frame_of_the_real_scorecard():
     assert tiers.loc["all", "entries"] == h["entries"]
     chosen = report.chosen_readings_frame(rows)
     assert set(chosen.index) >= set(h["by_reading"])
-    assert chosen["predictions ok with it"].to_dict() == {
+    assert chosen["ok resting on it"].to_dict() == {
         k: h["by_reading"].get(k, 0) for k in chosen.index}
+    counter = report.counterfactual_frame(rows)
+    for rid in chosen.index:
+        used = counter.loc[rid]
+        assert used.index[0].endswith("(used)") and len(used) == len(
+            __import__("railvib.thesis.errata", fromlist=["get"]).get(rid).candidates)
+        # the book's candidate keeps the ok predictions it concerns
+        assert used["within tolerance"].iloc[0] >= chosen.loc[rid, "ok resting on it"]
+    misses = report.misses_frame(rows)
+    assert len(misses) == h["miss"] and misses["cause"].iloc[0] == "unexplained"
+    assert (misses["cause"] == "unexplained").sum() == h["unexplained"]
     json.dumps(rows, allow_nan=False)
 
 

@@ -16,7 +16,7 @@ FIELDS = {"key", "chapter", "table", "row", "column", "thesis", "reproduced", "u
           "deviation", "relative", "allowed", "allowance", "beyond_strict", "tolerance",
           "depends_on", "elasticities", "status", "class", "readings", "chosen_readings",
           "hypotheses", "errata", "duplicate_of", "identical_to", "echo_of", "derived",
-          "counted"}
+          "counted", "rests_on", "counterfactual", "cause"}
 STATUSES = {"ok", "miss", "erratum", "fitted"}
 
 
@@ -188,7 +188,7 @@ def test_statuses_follow_deviation_for_judged_rows(rows):
 
 def test_fitted_entries_are_exactly_the_calibrations_targets(rows, published):
     targets = set(calibrations.FITTED.values())
-    assert len(targets) == 8 and targets <= set(published)
+    assert len(targets) == len(calibrations.CONSTANTS) and targets <= set(published)
     assert {r["key"] for r in rows if r["status"] == "fitted"} == targets
     assert {r["key"] for r in rows if r["class"] == "fitted"} == targets
     assert set(calibrations.FITTED) == set(calibrations.CONSTANTS)
@@ -220,11 +220,11 @@ def test_every_note_names_a_known_record_of_its_kind(rows, published):
         for rid in e.notes:
             errata.get(rid)
         if e.erratum is not None:
-            assert errata.get(e.erratum).kind == "erratum"
+            assert errata.get(e.erratum).kind in ("erratum", "property")
     for r in rows:
-        for field, kind in (("errata", "erratum"), ("readings", "reading"),
-                            ("hypotheses", "hypothesis")):
-            assert all(errata.get(rid).kind == kind for rid in r[field]), (r["key"], field)
+        for field, kinds in (("errata", ("erratum", "property")), ("readings", ("reading",)),
+                             ("hypotheses", ("hypothesis",))):
+            assert all(errata.get(rid).kind in kinds for rid in r[field]), (r["key"], field)
     with pytest.raises(KeyError):
         errata.get("E0")
 
@@ -300,7 +300,42 @@ def test_chosen_readings_are_readings_with_a_chosen_basis(rows):
         for rid in r["readings"]:
             assert (rid in r["chosen_readings"]) == (errata.get(rid).basis == "chosen")
     every = {rid for r in rows for rid in r["chosen_readings"]}
-    assert {"E5.2", "E6.4", "E7.1"} <= every
+    assert {"E5.2", "E6.4"} <= every
+    # E7.1 and E8.3 are forced (tests/test_proofs.py holds E7.1's proof)
+    assert not every & {"E7.1", "E8.3"}
+
+
+def test_a_reading_follows_the_constants_fitted_under_it(rows):
+    """An entry depending on a constant fitted under a reading lists that reading."""
+    for r in rows:
+        for rid in calibrations.fitted_under(r["depends_on"]):
+            assert rid in r["readings"], (r["key"], rid)
+    volts = [r for r in rows if r["table"] == "Table 8.1" and r["column"].startswith("Piezo")]
+    assert volts and all("E7.1" in r["readings"] and "E5.2" in r["chosen_readings"]
+                         for r in volts)
+
+
+def test_rests_on_is_the_counterfactual(rows, published):
+    """An ok entry rests on a chosen reading exactly when some other candidate of
+    the reading puts it outside its allowance; a miss rests on all its chosen readings."""
+    for r in rows:
+        assert set(r["rests_on"]) <= set(r["chosen_readings"])
+        assert set(r["counterfactual"]) == set(r["chosen_readings"])
+        if r["status"] != "ok":
+            assert r["rests_on"] == r["chosen_readings"]
+            continue
+        e = published[r["key"]]
+        for rid, alts in r["counterfactual"].items():
+            outside = [v is None or abs(v - e.thesis) > scorecard.allowed_deviation(e, v)
+                       for v in alts.values()]
+            assert (rid in r["rests_on"]) == any(outside), (r["key"], rid, alts)
+    # both outcomes occur: the counterfactual is not all-or-nothing
+    chosen_ok = [r for r in rows if r["status"] == "ok" and r["chosen_readings"]]
+    assert any(r["rests_on"] for r in chosen_ok) and any(not r["rests_on"] for r in chosen_ok)
+
+
+def text_end(text):
+    return text.rsplit(". ", 1)[-1]
 
 
 def test_headline_counts_equal_direct_counts(rows):
@@ -309,9 +344,12 @@ def test_headline_counts_equal_direct_counts(rows):
     ok = [r for r in pred if r["status"] == "ok"]
     assert sum(h[c] for c in scorecard.CLASSES) == h["entries"] == len(rows)
     assert h["prediction"] == len(pred) and h["ok"] + h["miss"] == len(pred)
-    assert h["ok_forced"] == sum(not r["chosen_readings"] for r in ok)
+    assert h["ok_forced"] == sum(not r["rests_on"] for r in ok)
     assert h["ok_forced"] + h["ok_chosen"] == h["ok"]
-    assert h["fitted"] == 8
+    assert h["fitted"] == len(calibrations.FITTED)
+    assert h["unexplained"] == sum(r["class"] == "prediction" and r["status"] == "miss"
+                                   and r["cause"]["kind"] == "unexplained" for r in rows)
+    assert text_end(scorecard.format_headline(h)) == f"Unexplained misses: {h['unexplained']}"
     assert h["derived_ok"] == sum(r["class"] == "derived" and r["status"] == "ok" for r in rows)
     assert sum(h["by_reading"].values()) >= h["ok_chosen"]
     assert scorecard.headline() == h

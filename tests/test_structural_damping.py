@@ -18,7 +18,7 @@ def _entries(table, column=None):
 
 
 def _k1(p, cal, n, regulator="state_only"):
-    cfg, pz = cal.configuration(n), cal.piezo()
+    cfg, pz = cal.k1_configuration(n), cal.piezo()   # chapter 7's placement (E7.7)
     k = sd.structural_damping(p, cfg, cal.k1_weights(n), pz, regulator)
     return sd.close_k1(p, cfg, k, pz)
 

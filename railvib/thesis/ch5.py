@@ -43,7 +43,7 @@ def _candidates(p: VehicleParams, element_length: float) -> dict:
 @lru_cache(maxsize=None)
 def table_5_1(p: VehicleParams, cal) -> dict:
     """Table 5.1 as reproduced: ``{config: {"h2": (q1, q2), "hinf": (q1, q2)}}``."""
-    return placement.configuration_norms(p, cal.piezo(), cal.configurations(), "table")
+    return placement.configuration_norms(p, cal.piezo(), cal.configurations(), cal.table_method)
 
 
 def compute(p: VehicleParams, quantity: tuple, cal) -> float:

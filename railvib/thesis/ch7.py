@@ -47,7 +47,7 @@ __all__ = ["PUBLISHED", "compute", "your_run", "k1_loop", "figure_psds", "combin
            "K2_ALONE", "COMBINED_FIGURES"]
 
 def _k1(p, cal, config):
-    return cal.configuration(config), cal.k1_weights(config), cal.piezo()
+    return cal.k1_configuration(config), cal.k1_weights(config), cal.piezo()
 
 
 @lru_cache(maxsize=None)

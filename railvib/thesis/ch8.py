@@ -61,10 +61,11 @@ __all__ = ["PUBLISHED", "study", "compute", "rms", "design", "table_8_4", "your_
            "YOUR_RUN_ROWS", "mpc_gain", "mpc_record_psd"]
 
 def study(cal) -> tuple:
-    """``(piezo, configuration)``: what chapter 8 takes from the calibration: the piezo constants and
-    configuration 3. Results are cached on these (not on the whole
-    calibration), so a change of the K_1 weights recomputes nothing here."""
-    return cal.piezo(), cal.configuration(3)
+    """``(piezo, configuration, hinf_excess)``: what chapter 8 takes from the
+    calibration: the piezo constants, configuration 3 and Table 8.3's levels.
+    Results are cached on these (not on the whole calibration), so a change
+    of the K_1 weights recomputes nothing here."""
+    return cal.piezo(), cal.configuration(3), tuple(cal.hinf_excess)
 
 
 def design(p: VehicleParams, cal, table: str, with_piezo: bool):
@@ -73,13 +74,14 @@ def design(p: VehicleParams, cal, table: str, with_piezo: bool):
     return _design(p, *study(cal), table, bool(with_piezo))
 
 
-def _design(p, pz, cfg, table, with_piezo):
+def _design(p, pz, cfg, levels, table, with_piezo):
     if table == "8.1":
         return centralized.h2_design(p, centralized.constant_weights(p), with_piezo, pz, cfg)
     if table == "8.2":
         return centralized.h2_design(p, centralized.dynamic_weights(p), with_piezo, pz, cfg)
     if table == "8.3":
-        return centralized.hinf_design(p, centralized.hinf_weights(p), with_piezo, pz, cfg)
+        return centralized.hinf_design(p, centralized.hinf_weights(p), with_piezo, pz, cfg,
+                                       margin=1.0 + levels[1 if with_piezo else 0])
     raise KeyError(f"unknown chapter-8 design table {table!r}")
 
 
@@ -87,7 +89,7 @@ def table_8_4(p: VehicleParams, cal, n_modes: int = 2, gamma2: float = mpc.GAMMA
     """Table 8.4 from the fixed gain (one LMI solve per row) by the exact
     delayed covariance: ``{"without piezo"|"with piezo": {name: RMS}}`` in
     %g, mm, kN, V."""
-    return _table_8_4(p, *study(cal), n_modes, gamma2)
+    return _table_8_4(p, *study(cal)[:2], n_modes, gamma2)
 
 
 @lru_cache(maxsize=None)
@@ -105,11 +107,11 @@ def rms(p: VehicleParams, cal, table: str, with_piezo: bool) -> dict:
 
 
 @lru_cache(maxsize=None)
-def _rms(p, pz, cfg, table, with_piezo):
+def _rms(p, pz, cfg, levels, table, with_piezo):
     if table == "8.4":
         return _table_8_4(p, pz, cfg, 2, mpc.GAMMA2)["with piezo" if with_piezo else
-                                                     "without piezo"]
-    return centralized.design_rms(p, _design(p, pz, cfg, table, with_piezo))
+                                                             "without piezo"]
+    return centralized.design_rms(p, _design(p, pz, cfg, levels, table, with_piezo))
 
 
 def compute(p: VehicleParams, quantity: tuple, cal) -> float:
@@ -124,7 +126,7 @@ def compute(p: VehicleParams, quantity: tuple, cal) -> float:
 def _table_8_4_gain(p: VehicleParams, cal, with_piezo: bool, n_modes: int = 2,
                     gamma2: float = mpc.GAMMA2):
     """``(lmi, F)``: the fixed gain behind one row of Table 8.4 (as :func:`table_8_4`)."""
-    return _gain(p, *study(cal), bool(with_piezo), n_modes, gamma2)
+    return _gain(p, *study(cal)[:2], bool(with_piezo), n_modes, gamma2)
 
 
 @lru_cache(maxsize=None)

@@ -24,9 +24,29 @@ Kinds
     * ``"chosen"``: picked because it reproduces the entries (``anchor`` names
       the candidates it was chosen among). The scorecard's headline counts
       the entries that are within tolerance only with a chosen reading apart.
+``"property"``
+    An erratum shown by a property the thesis states and its own tables
+    confirm: two printings that the property makes equal, yet different.
+    ``anchor`` names the statement and the tables that show the property;
+    ``proof`` names the function of :mod:`railvib.thesis.proofs` that
+    confirms it on the model. The entries it names get the status
+    ``erratum``.
+``"unprinted"``
+    An input the thesis does not print and no printed number fixes, with
+    what railvib uses in its place (``used``); a miss it explains names it as
+    its cause (:mod:`railvib.thesis.causes`).
 ``"hypothesis"``
     A plausible explanation of a miss that is not proven. Entries stay
     ``miss`` (or ``ok``) and name it.
+
+Proofs
+------
+A ``forced`` reading whose anchor is a computation (not a printed sentence)
+names it in ``proof``: a function of :mod:`railvib.thesis.proofs` returning
+a dict whose ``"holds"`` says whether the proof still holds
+(``tests/test_proofs.py`` fails when it does not). A ``chosen`` reading
+lists its ``candidates`` (the first is the one used); the scorecard
+recomputes its entries under each (:mod:`railvib.thesis.counterfactual`).
 """
 
 from __future__ import annotations
@@ -35,7 +55,7 @@ from dataclasses import dataclass
 
 __all__ = ["Record", "RECORDS", "KINDS", "get", "by_kind"]
 
-KINDS = ("erratum", "reading", "hypothesis")
+KINDS = ("erratum", "reading", "property", "unprinted", "hypothesis")
 
 
 BASES = ("forced", "chosen")
@@ -43,7 +63,13 @@ BASES = ("forced", "chosen")
 
 @dataclass(frozen=True)
 class Record:
-    """One erratum, reading or hypothesis; ``basis`` and ``anchor`` for readings."""
+    """One erratum, reading, property erratum or hypothesis.
+
+    ``basis`` and ``anchor`` for readings; ``proof`` (a function name in
+    :mod:`railvib.thesis.proofs`) for a reading forced by computation and for
+    a property erratum; ``candidates`` for a chosen reading (the one used
+    first).
+    """
 
     id: str
     kind: str
@@ -51,6 +77,8 @@ class Record:
     used: str
     basis: str | None = None
     anchor: str = ""
+    proof: str = ""
+    candidates: tuple = ()
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -59,6 +87,10 @@ class Record:
             raise ValueError(f"{self.id}: a reading, and only a reading, has a basis")
         if self.basis is not None and (self.basis not in BASES or not self.anchor):
             raise ValueError(f"{self.id}: basis must be one of {BASES}, with its anchor")
+        if self.kind == "property" and not (self.anchor and self.proof):
+            raise ValueError(f"{self.id}: a property erratum names its anchor and its proof")
+        if (self.basis == "chosen") != bool(self.candidates):
+            raise ValueError(f"{self.id}: a chosen reading, and only one, lists its candidates")
 
 
 _R = Record
@@ -97,7 +129,8 @@ RECORDS: tuple[Record, ...] = (
     _R("E5.2", "reading", "Table 5.1 uses the exact H2 norm and (5.26) with raw b, c "
        "for H-inf, combined by root-sum-square; (5.25) and the sums (5.27)-(5.28) as "
        "printed do not give the table", "method='table' of placement.triple_norms",
-       basis="chosen", anchor="(5.25)-(5.28) as printed against the exact H2 norm, (5.26) with raw gains and root-sum-squares: the combination that gives Table 5.1"),
+       basis="chosen", anchor="(5.25)-(5.28) as printed against the exact H2 norm, (5.26) with raw gains and root-sum-squares: the combination that gives Table 5.1",
+       candidates=("table", "printed", "gawronski", "exact")),
     _R("E5.3", "reading", "(5.3)/(5.13): the annulus pressure-flow term has the wrong "
        "sign (as printed the annulus pressure is unstable)", "the stable sign",
        basis="forced", anchor="the definition of k_c1 as the positive slope of (5.2): as printed the annulus pressure is unstable"),
@@ -125,11 +158,16 @@ RECORDS: tuple[Record, ...] = (
        "(coupling connected) the skyhook accelerations fall below their "
        "ideal-actuator values instead of rising", "lag actuator at 230 rad/s for these rows; "
        "the physical actuator shown beside them as the project's own analysis",
-       basis="chosen", anchor="three readings of section 5.1.6's '230': 230 Hz, 230 rad/s, the bore-chamber pole of the Table B.1 actuator"),
+       basis="chosen", anchor="three readings of section 5.1.6's '230': 230 Hz, 230 rad/s, the bore-chamber pole of the Table B.1 actuator",
+       candidates=("230 rad/s", "230 Hz", "bore pole")),
     _R("E7.1", "reading", "K_1's regulator ignores the voltage feedthrough D_12 of "
        "(7.3): Table 7.1's frequencies rise with the damping, the exact expansion "
        "lowers them", "Q = C_2' Q_y C_2, R = R_0, N = 0 ('state_only')",
-       basis="chosen", anchor="K_1's regulator with and without the voltage feedthrough D_12 of (7.3)"),
+       basis="forced", anchor="Table 7.1 prints first-mode frequencies above the open-loop "
+       "one for configurations 3 and 4; with the exact expansion of (7.18) and (7.3) no "
+       "weight raises the first mode above its open-loop frequency (the locus over the "
+       "whole weight range, at the calibrated lever arm and at half and twice it)",
+       proof="e71_locus"),
     _R("E7.2", "erratum", "Table 7.1, configuration 1: four printed numbers of each mode "
        "cannot all belong to one eigenvalue. Mode 1: the real and imaginary parts and the "
        "damping agree with each other, the frequency 8.83 Hz is not their |lambda|/2 pi "
@@ -149,21 +187,32 @@ RECORDS: tuple[Record, ...] = (
        "accelerations, the three voltages)", "every printing of a differing quantity shown "
        "and judged, none counted (which printing is right cannot be told); the lever arm is "
        "fitted to configuration 4's voltage, which no erratum contradicts"),
-    _R("E7.5", "hypothesis", "Table 7.3: the deflections and forces of G + K_1 + K_sky "
-       "are above those of G + K_sky, whereas K_1 leaves them unchanged everywhere else "
-       "(and in the model). A stronger skyhook in the combined runs explains it: two gains "
-       "fitted after the fact to the two printed deflections (leads.ch7.fit_skyhook_to_deflections) "
-       "bring the table close, while Table 7.4's G + K_sky row keeps the printed gains",
+    _R("E7.5", "hypothesis", "Table 7.3: a stronger skyhook in the combined runs: two gains "
+       "fitted after the fact to the two printed deflections "
+       "(leads.ch7.fit_skyhook_to_deflections) bring the table's accelerations close, while "
+       "Table 7.4's G + K_sky row keeps the printed gains",
        "the printed gains; the entries stay judged"),
     _R("E7.6", "hypothesis", "Tables 7.5 and 7.7: some combined runs look as if made with "
        "another configuration's K_1 tuning (found after the fact: Table 7.5 configuration 2 "
        "at configuration 3's damping, configuration 4 with configuration 3's weight, Table "
        "7.7 with configuration 4's weight; leads.ch7.MIXUPS)", "each configuration's own K_1; "
        "the entries stay judged"),
-    _R("E7.7", "hypothesis", "configuration 1: sensors at the centre and above the bogies, "
-       "as the rows of (7.8) can be read, reproduce Table 7.2's and Table 7.3's "
-       "configuration-1 voltages better, but contradict the collocated pairs of Table 5.1 "
-       "and section 5.3", "collocated pairs (chapter 5's configuration)"),
+    _R("E7.7", "reading", "configuration 1's sensors are placed twice: collocated with the "
+       "actuators in section 5.3.3 (Table 5.1), at x_C, x_L and x_R in (7.8) (the K_1 "
+       "design of chapter 7)", "each chapter's own printing: collocated pairs for Table 5.1, "
+       "sensors at the centre and above the bogies for Tables 7.1-7.5 (the K_1 weights of "
+       "configuration 1 fitted under it)",
+       basis="forced", anchor="section 5.3.3 and (7.8), each in its own chapter"),
+    _R("E7.9", "unprinted", "the K_1 weights of the runs with K_2 (Tables 7.3, 7.5, 7.7) are "
+       "not printed", "the weights fitted to Table 7.1's damping ratios for K_1 alone"),
+    _R("E7.8", "property", "Table 7.3's deflections and suspension forces of G + K_1 + K_sky "
+       "are 5-6 % above those of G + K_sky (Tables 6.1 and 7.4), which K_1 cannot change",
+       "Table 7.3's deflections and forces (and their reprint in Table 7.4) shown, not counted",
+       anchor="sections 7.3.1 and 7.4.2 state that K_1 only acts on the flexible modes; "
+       "Tables 7.5-7.7 show it (K_1 moves the deflections and forces by at most one unit "
+       "of the last digit with K_rLQG and K_LQG) and Table 6.1 shows that removing the "
+       "flexibility altogether moves them by at most 0.02",
+       proof="e78_property"),
     _R("E8.1", "reading", "(8.12) prints a zero feedthrough from u to the regulated "
        "accelerations", "the feedthrough kept",
        basis="forced", anchor="the vehicle model of chapter 4: a force on the body has a direct term in its acceleration"),
@@ -172,20 +221,34 @@ RECORDS: tuple[Record, ...] = (
        basis="forced", anchor="83.33 = 1/0.012 is chapter 6's deflection weight as a gain, and the dynamic weights of Fig. 8.5 are gains"),
     _R("E8.3", "reading", "k_u1 of the H2 dynamic weight differs between the text and "
        "the caption of Fig. 8.6", "the text's value",
-       basis="chosen", anchor="the text's k_u1 = 0.0045 and the caption's 0.004, compared with Table 8.2"),
+       basis="forced", anchor="section 8.3.2 states that satisfying performance was achieved "
+       "with k_u1 = 0.0045 and k_u2 = 0.001; the caption's 0.004 labels a plot of the weights"),
     _R("E8.4", "reading", "the H-infinity weights of the text are incomplete (no k_z2) "
        "and differ from the caption of Fig. 8.17", "the caption's complete set",
        basis="forced", anchor="only the caption's set is complete (the text has no k_z2)"),
-    _R("E8.6", "reading", "the thesis does not state the level of its H-infinity "
-       "controllers above the optimal one", "1.01 gamma_opt (MATLAB's default relative "
-       "tolerance of the gamma iteration), central controller",
-       basis="chosen", anchor="1.003, 1.01, 1.02 and 1.05 gamma_opt, central and LMI "
-       "controllers (chapter 8 shows the spread)"),
+    _R("E8.6", "unprinted", "Table 8.3's H-infinity controllers are solved by LMI (section "
+       "8.4); the level above the optimal gamma and which of the LMI's many controllers at "
+       "that level the solver returned are not printed", "the central (Riccati) controller at "
+       "a level calibrated to each row's centre acceleration (railvib.thesis.calibrations)"),
+    _R("E8.7", "unprinted", "Table 8.4 is an MPC run on a time record whose length, seed, "
+       "disturbance bound w-bar and LMI solution point are not printed",
+       "the exact covariance of the fixed gain of one LMI solve (chapter 8 shows where the "
+       "printed values fall among time records)"),
+    _R("E8.8", "hypothesis", "Table 8.2's first voltage column holds the middle actuator: "
+       "the model's middle-stack voltage reproduces the printed A1", "the printed labels; "
+       "the entries stay judged"),
     _R("E8.5", "reading", "the MPC model's stated state count does not match the model "
        "it is said to be", "the 14-state model of the rest of chapter 8",
        basis="forced", anchor="the 14-state model of sections 8.1-8.4"),
 )
 
+def _order(record: Record) -> tuple:
+    """Chapters 3-4's records (``E<n>``) first, then by chapter and number."""
+    head, _, tail = record.id[1:].partition(".")
+    return (0, int(head), 0) if not tail else (1, int(head), int(tail))
+
+
+RECORDS = tuple(sorted(RECORDS, key=_order))
 _BY_ID = {r.id: r for r in RECORDS}
 
 

@@ -14,7 +14,8 @@ from .rows import CLASSES
 
 __all__ = ["scorecard_frame", "side_by_side", "status_counts", "print_comparison",
            "scorecard_figure", "calibration_frame", "TIERS", "TIER_STYLE",
-           "tier", "tier_counts", "chosen_readings_frame", "propagated_frame", "folded_tables"]
+           "tier", "tier_counts", "chosen_readings_frame", "counterfactual_frame", "misses_frame",
+           "propagated_frame", "folded_tables"]
 
 
 #: The three tiers of a prediction, then the classes shown apart
@@ -29,12 +30,14 @@ def tier(row: dict) -> str:
         return row["class"]
     if row["status"] == "miss":
         return "miss"
-    return "ok (chosen)" if row["chosen_readings"] else "ok (forced)"
+    return "ok (chosen)" if row["rests_on"] else "ok (forced)"
 
 
 def _notes(r: dict) -> str:
-    marked = [f"{n}*" if n in r["chosen_readings"] else n for n in r["readings"]]
-    return ", ".join(r["errata"] + marked + r["hypotheses"])
+    marked = [f"{n}*" if n in r["rests_on"] else n for n in r["readings"]]
+    cause = r.get("cause")
+    why = [f"{cause['kind']}" + (f" {cause['record']}" if cause["record"] else "")] if cause else []
+    return ", ".join(why + r["errata"] + marked + r["hypotheses"])
 
 
 def scorecard_frame(rows: list[dict]) -> pd.DataFrame:
@@ -70,18 +73,68 @@ def tier_counts(rows: list[dict]) -> pd.DataFrame:
 
 def chosen_readings_frame(rows: list[dict]) -> pd.DataFrame:
     """The readings chosen because they reproduce the entries: what each one
-    is, what it was chosen among, the entries computed with it and the
-    predictions within tolerance only with it."""
+    is, what it was chosen among, the predictions it concerns and those
+    within tolerance that rest on it (outside it under another candidate)."""
     from . import errata
     out = []
     for rec in errata.by_kind("reading"):
         if rec.basis != "chosen":
             continue
-        used = [r for r in rows if rec.id in r["chosen_readings"]]
+        used = [r for r in rows if rec.id in r["chosen_readings"] and r["class"] == "prediction"]
         out.append({"reading": rec.id, "what": rec.title, "chosen among": rec.anchor,
-                    "used": rec.used, "entries": len(used),
-                    "predictions ok with it": sum(tier(r) == "ok (chosen)" for r in used)})
+                    "used": rec.used, "predictions concerned": len(used),
+                    "ok resting on it": sum(rec.id in r["rests_on"] and r["status"] == "ok"
+                                            for r in used)})
     return pd.DataFrame(out).set_index("reading")
+
+
+def counterfactual_frame(rows: list[dict]) -> pd.DataFrame:
+    """Per chosen reading and candidate, how many of the predictions it
+    concerns each candidate keeps within tolerance (the book's candidate
+    first; a candidate whose calibration cannot be fitted keeps none).
+
+    Each value is judged with its entry's own allowance at that value
+    (:func:`railvib.thesis.rows.allowed_at`)."""
+    from . import errata
+    from .rows import allowed_at
+    out = []
+    for rec in errata.by_kind("reading"):
+        if rec.basis != "chosen":
+            continue
+        used = [r for r in rows if rec.id in r["chosen_readings"] and r["class"] == "prediction"]
+        for i, cand in enumerate(rec.candidates):
+            if i == 0:
+                kept = sum(r["status"] == "ok" for r in used)
+            else:
+                vals = [(r, r["counterfactual"][rec.id].get(cand)) for r in used]
+                kept = sum(v is not None and abs(v - r["thesis"]) <= allowed_at(r, v)
+                           for r, v in vals)
+            out.append({"reading": rec.id, "candidate": cand + (" (used)" if i == 0 else ""),
+                        "predictions concerned": len(used), "within tolerance": kept})
+    return pd.DataFrame(out).set_index(["reading", "candidate"])
+
+
+def misses_frame(rows: list[dict]) -> pd.DataFrame:
+    """Every missing prediction with its cause, the unexplained first (then
+    the leads, then the unprinted inputs), each group by deviation over
+    allowance, largest first."""
+    order = ("unexplained", "lead", "unprinted")
+    out = []
+    for r in rows:
+        if r["class"] != "prediction" or r["status"] != "miss":
+            continue
+        c = r["cause"]
+        out.append({"entry": r["key"], "thesis": r["thesis"], "reproduced": r["reproduced"],
+                    "unit": r["unit"],
+                    "dev %": None if r["relative"] is None else 100 * r["relative"],
+                    "over allowance": abs(r["deviation"]) / r["allowed"],
+                    "cause": c["kind"], "record": c["record"] or "", "why": c["why"]})
+    df = pd.DataFrame(out)
+    if df.empty:
+        return df
+    df["_k"] = [order.index(k) for k in df["cause"]]
+    df = df.sort_values(["_k", "over allowance"], ascending=[True, False]).drop(columns="_k")
+    return df.set_index("entry")
 
 
 def propagated_frame(rows: list[dict]) -> pd.DataFrame:

@@ -7,7 +7,8 @@ Standard library only (no model is imported), so that the command line
 
 from __future__ import annotations
 
-__all__ = ["CLASSES", "select", "headline", "format_headline", "format_table"]
+__all__ = ["CLASSES", "CAUSE_KINDS", "select", "headline", "format_headline", "format_table",
+           "allowed_at"]
 
 
 def select(rows: list[dict], chapters=None, status=None) -> list[dict]:
@@ -33,20 +34,29 @@ def headline(rows: list[dict]) -> dict:
     ``derived``, ``erratum``, ``fitted``; they add up to ``entries``);
     among the predictions ``ok`` and ``miss``, ``ok_forced`` (ok with no
     chosen reading), ``ok_chosen`` (ok only with chosen readings),
-    ``by_reading`` (``{record: ok predictions relying on it}``) and
+    ``by_reading`` (``{record: ok predictions resting on it}``, ``rests_on``:
+    outside tolerance under another candidate of the reading) and
     ``beyond_strict`` (ok only through the propagated uncertainty);
-    ``derived_ok`` (derived percentages within the strict rule).
+    ``derived_ok`` (derived percentages within the strict rule); ``causes``
+    (``{cause kind: missing predictions}``) and ``unexplained`` (missing
+    predictions whose cause is ``unexplained``).
     """
     pred = [r for r in rows if r["class"] == "prediction"]
     ok = [r for r in pred if r["status"] == "ok"]
     by_reading: dict = {}
     for r in ok:
-        for rid in r["chosen_readings"]:
+        for rid in r["rests_on"]:
             by_reading[rid] = by_reading.get(rid, 0) + 1
+    missed = [r for r in pred if r["status"] == "miss"]
+    kinds: dict = {}
+    for r in missed:
+        kind = (r.get("cause") or {}).get("kind", "none")
+        kinds[kind] = kinds.get(kind, 0) + 1
     h = {"entries": len(rows), **{c: sum(r["class"] == c for r in rows) for c in CLASSES},
          "ok": len(ok), "miss": sum(r["status"] == "miss" for r in pred),
-         "ok_forced": sum(not r["chosen_readings"] for r in ok),
-         "ok_chosen": sum(bool(r["chosen_readings"]) for r in ok),
+         "ok_forced": sum(not r["rests_on"] for r in ok),
+         "ok_chosen": sum(bool(r["rests_on"]) for r in ok),
+         "causes": kinds, "unexplained": kinds.get("unexplained", 0),
          "by_reading": dict(sorted(by_reading.items(), key=lambda kv: (-kv[1], kv[0]))),
          "beyond_strict": sum(r["beyond_strict"] for r in ok),
          "derived_ok": sum(r["class"] == "derived" and r["status"] == "ok" for r in rows)}
@@ -59,12 +69,31 @@ def format_headline(h: dict) -> str:
     beyond = (f"{h['beyond_strict']} of them" if h["beyond_strict"] else "none")
     return (f"{h['ok']} of {h['prediction']} predictions within tolerance: "
             f"{h['ok_forced']} on forced readings alone, {h['ok_chosen']} resting on chosen "
-            f"readings" + (f" ({readings})" if readings else "") + f"; {h['miss']} miss; "
-            f"{beyond} within tolerance only through the propagated uncertainty of the "
+            f"readings" + (f" ({readings})" if readings else "") + f"; {h['miss']} miss ("
+            + ", ".join(f"{n} {k}" for k, n in sorted(h["causes"].items(), key=_cause_order))
+            + f"); {beyond} within tolerance only through the propagated uncertainty of the "
             f"calibrated constants. Apart: {h['fitted']} fitted, {h['reprint']} reprints, "
             f"{h['erratum']} errata, {h['echo']} echoes of inputs, {h['derived']} derived "
             f"percentages ({h['derived_ok']} within the strict rule); {h['entries']} entries "
-            "in all")
+            f"in all. Unexplained misses: {h['unexplained']}")
+
+
+#: Order of the cause kinds in the headline.
+CAUSE_KINDS = ("unprinted", "lead", "unexplained")
+
+
+def _cause_order(item):
+    kind = item[0]
+    return (CAUSE_KINDS.index(kind) if kind in CAUSE_KINDS else len(CAUSE_KINDS), kind)
+
+
+def allowed_at(row: dict, value: float) -> float:
+    """The row's allowed deviation at another value of the entry: the strict
+    rule plus the propagated part, which is proportional to the value
+    (railvib.thesis.scorecard module doc)."""
+    propagated = sum(row["allowance"]["propagated"].values())
+    scale = abs(value) / abs(row["reproduced"]) if row["reproduced"] else 0.0
+    return row["allowance"]["strict"] + propagated * scale
 
 
 def _fmt(value: float) -> str:

@@ -49,11 +49,22 @@ are judged by the strict rule alone. ``allowance`` shows the parts.
 
 Readings
 --------
-``readings`` lists the reading records an entry is computed with,
-``chosen_readings`` those whose basis is *chosen* (picked because they
-reproduce the entries, :mod:`railvib.thesis.errata`); an ``ok`` prediction
-with a chosen reading is counted apart in the headline. ``hypotheses`` names
-unproven explanations of a miss; they never change a status.
+``readings`` lists the reading records an entry is computed with: its own
+and those its calibrated constants were fitted under
+(:data:`railvib.thesis.calibrations.FITTED_UNDER`). ``chosen_readings`` are
+those whose basis is *chosen* (picked because they reproduce the entries,
+:mod:`railvib.thesis.errata`), and ``rests_on`` those of them under some other
+candidate of which the entry would fall outside its tolerance (recomputed,
+:mod:`railvib.thesis.counterfactual`; ``counterfactual`` holds the values).
+An ``ok`` prediction that rests on a chosen reading is counted apart in the
+headline. ``hypotheses`` names unproven explanations of a miss; they never
+change a status.
+
+Causes
+------
+Every entry that misses has a ``cause`` (:mod:`railvib.thesis.causes`):
+``unprinted`` (an input the thesis does not print), ``lead`` (a hypothesis
+that reproduces it) or ``unexplained``; a miss without one is an error.
 """
 
 from __future__ import annotations
@@ -64,7 +75,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from ..params import VehicleParams, thesis_defaults
-from . import calibrations, errata, rows as scorecard_rows
+from . import calibrations, causes, errata, rows as scorecard_rows
 from .evaluate import evaluate
 from .printed import Published, ch4, ch5, ch6, ch7, ch8, ch9
 
@@ -216,14 +227,31 @@ def allowed_deviation(entry: Published, value: float | None = None) -> float:
                      constant_uncertainties(deps))["total"]
 
 
-def _chosen(entry) -> list[str]:
-    return [n for n in _kind_notes(entry, "reading") if errata.get(n).basis == "chosen"]
+def _readings(entry, constants) -> list[str]:
+    """The entry's own reading records, then those its constants were fitted under."""
+    own = _kind_notes(entry, "reading")
+    return own + [r for r in calibrations.fitted_under(constants) if r not in own]
 
 
-def _rows(p, cal, deps) -> list[dict]:
+def _rests_on(entry, chosen, deps, uncertainties, counter) -> list[str]:
+    """The chosen readings under some other candidate of which the entry is
+    outside its tolerance (a reading without a computed value for it counts)."""
+    out = []
+    for rid in chosen:
+        alternatives = counter.get(rid, {})
+        vals = [alt.get(entry.key) for alt in alternatives.values()]
+        if not alternatives or any(v is None for v in vals) or any(
+                abs(v - entry.thesis) > allowance(entry, v, deps, uncertainties)["total"]
+                for v in vals):
+            out.append(rid)
+    return out
+
+
+def _rows(p, cal, deps, counter=None) -> list[dict]:
     allp = published()
     values = reproduce(p, cal)
     uncertainties = constant_uncertainties(deps)
+    counter = {} if counter is None else counter
     fitted = set(calibrations.FITTED.values())
     canonical, contradiction = {}, {}
     for quantity, group in _groups(allp).items():
@@ -260,6 +288,10 @@ def _rows(p, cal, deps) -> list[dict]:
                      else "derived" if e.derived else "prediction")
             if klass == "prediction":
                 predictions.append((e, value))
+        readings = _readings(e, elasticities)
+        chosen = [n for n in readings if errata.get(n).basis == "chosen"]
+        rests = (_rests_on(e, chosen, elasticities, uncertainties, counter)
+                 if status == "ok" else chosen)
         rows.append({
             "key": e.key, "chapter": e.chapter, "table": e.table, "row": e.row,
             "column": e.column, "thesis": e.thesis, "reproduced": value, "unit": e.unit,
@@ -271,12 +303,15 @@ def _rows(p, cal, deps) -> list[dict]:
             "tolerance": "propagated" if allow["propagated"] else "strict",
             "depends_on": sorted(elasticities), "elasticities": elasticities,
             "status": status, "class": klass,
-            "readings": _kind_notes(e, "reading"), "chosen_readings": _chosen(e),
+            "readings": readings, "chosen_readings": chosen, "rests_on": rests,
+            "counterfactual": {rid: {c: alt.get(e.key) for c, alt in counter.get(rid, {}).items()}
+                               for rid in chosen},
             "hypotheses": _kind_notes(e, "hypothesis"),
             "errata": errs, "duplicate_of": dup, "identical_to": identical,
             "echo_of": e.echo, "derived": e.derived,
             "counted": klass == "prediction",
         })
+    causes.attach(rows)
     return rows
 
 
@@ -285,10 +320,13 @@ def _thesis_rows() -> tuple:
     """The rows at the thesis's conditions; cached on disk (:mod:`railvib.thesis.cache`)."""
     from . import cache
 
+    from . import counterfactual
+
     stored = cache.load("scorecard-rows")
     if isinstance(stored, list) and len(stored) == len(published()):
         return tuple(stored)
-    rows = _rows(thesis_defaults(), calibrations.thesis(), stored_dependencies())
+    rows = _rows(thesis_defaults(), calibrations.thesis(), stored_dependencies(),
+                 counterfactual.stored_values())
     cache.store("scorecard-rows", rows)
     return tuple(rows)
 
@@ -310,8 +348,10 @@ def entries(chapters=None, status=None) -> list[dict]:
         deviation, relative, allowed, allowance`` (``{"strict": s,
         "propagated": {constant: part}}``), ``beyond_strict, tolerance,
         depends_on, elasticities, status, class, readings, chosen_readings,
-        hypotheses, errata, duplicate_of, identical_to, echo_of, derived,
-        counted`` (module doc). ``relative`` is None for a printed zero.
+        rests_on, counterfactual, hypotheses, errata, duplicate_of,
+        identical_to, echo_of, derived, counted, cause`` (module doc;
+        ``cause`` is None unless the entry misses). ``relative`` is None for
+        a printed zero.
     """
     return scorecard_rows.select(copy.deepcopy(list(_thesis_rows())), chapters, status)
 

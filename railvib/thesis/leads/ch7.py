@@ -55,7 +55,7 @@ def mixup_rms(p: VehicleParams, cal, config: int, k2: str, weight_of: int,
     ``config``'s elements the Table 7.1 damping of configuration
     ``weight_of``. Tables' units.
     """
-    cfg, pz = cal.configuration(config), cal.piezo()
+    cfg, pz = cal.k1_configuration(config), cal.piezo()
     if match == "weight":
         q = cal.k1_weights(weight_of)
     elif match == "damping":
@@ -75,7 +75,7 @@ MIXUPS = {("Table 7.5", "2"): (2, "rLQG", 3, "damping"),
 def fit_skyhook_to_deflections(p: VehicleParams, cal, config: int = 3) -> tuple:
     """Skyhook gains ``(c_b, c_1)`` for which G + K_1 + K_sky has Table 7.3's
     two printed deflections (hypothesis E7.5): two gains fitted to two numbers."""
-    cfg, pz, q = cal.configuration(config), cal.piezo(), cal.k1_weights(config)
+    cfg, pz, q = cal.k1_configuration(config), cal.piezo(), cal.k1_weights(config)
     row = str(config)
     target = np.array([_printed(f"Table 7.3 | {row} | Susp. Def. left").thesis,
                        _printed(f"Table 7.3 | {row} | Susp. Def. right").thesis])
@@ -98,7 +98,7 @@ def skyhook_rms(p: VehicleParams, cal, config: int | None, c_b: float, c_1: floa
     k = skyhook(p, c_b, c_1, name="K_sky")
     if config is None:
         return loops.rms_display(dc.decentralized_loop(p, None, None, k2_controller=k), p)
-    cfg, pz, q = cal.configuration(config), cal.piezo(), cal.k1_weights(config)
+    cfg, pz, q = cal.k1_configuration(config), cal.piezo(), cal.k1_weights(config)
     return loops.rms_display(dc.decentralized_loop(p, cfg, None, q, pz, k2_controller=k), p)
 
 

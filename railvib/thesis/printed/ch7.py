@@ -58,15 +58,14 @@ for cfg, mode, label, *texts in _T71:
 
 #: Records naming whole printed rows: the G + K_1 row printed with two sets of
 #: values (E7.4) and the rows the hypotheses E7.6 (configuration mix-ups, see
-#: :data:`MIXUPS`) and E7.7 (configuration-1 sensors) concern.
+#: :data:`MIXUPS`) concerns.
 _ROW_NOTES = {("Table 7.2", "3"): ("E7.4",), ("Table 7.4", "G + K_1"): ("E7.4",),
               ("Table 7.6", "G + K_1"): ("E7.4",),
               ("Table 7.5", "2"): ("E7.6",), ("Table 7.5", "4"): ("E7.6",),
-              ("Table 7.7", "G + K_1 + K_LQG"): ("E7.6",),
-              ("Table 7.2", "1"): ("E7.7",), ("Table 7.3", "1"): ("E7.7",)}
+              ("Table 7.7", "G + K_1 + K_LQG"): ("E7.6",)}
 
 
-def _add(table, row, labels, outputs, texts, config, k2, extra_of=None):
+def _add(table, row, labels, outputs, texts, config, k2, extra_of=None, erratum_of=None):
     for label, out, text in zip(labels, outputs, texts):
         if text is None:
             continue
@@ -76,11 +75,16 @@ def _add(table, row, labels, outputs, texts, config, k2, extra_of=None):
         else:
             q = ("ch7_rms", config, k2, out)
             notes = MODEL_READINGS + ("E1", "E7.1") + _k2_notes(k2)
+            if config == 1:
+                notes += ("E7.7",)             # chapter 7's sensor placement
+            if k2 is not None:
+                notes += ("E7.9",)             # K_1's weights in the runs with K_2
         if extra_of is not None:
             notes += extra_of(out)
         PUBLISHED.append(Published(
             table, row, label, float(text), display_unit(out), _decimals(text),
-            q, 7, notes + _ROW_NOTES.get((table, row), ())))
+            q, 7, notes + _ROW_NOTES.get((table, row), ()),
+            erratum=None if erratum_of is None else erratum_of(out)))
 
 
 T72_LABELS = ["Vertical Acc. centre", "Vertical Acc. left", "Vertical Acc. right",
@@ -100,14 +104,19 @@ FULL_LABELS = ["Vertical Acc. centre", "Vertical Acc. left", "Vertical Acc. righ
                 "Piezo Act. Voltages A3"]
 FULL_OUTPUTS = ["acc_C", "acc_L", "acc_R", "defl_L", "defl_R", "u_L", "u_R",
              "V_1", "V_2", "V_3"]
-_E75 = lambda out: ("E7.5",) if out.startswith(("defl", "u_")) else ()
+#: Table 7.3's deflections and forces: property erratum E7.8 (K_1 cannot move
+#: them, yet they are printed 5-6 % above G + K_sky's); its other columns carry
+#: the lead of a stronger skyhook (E7.5).
+_E78 = lambda out: "E7.8" if out.startswith(("defl", "u_")) else None
+_E75 = lambda out: () if _E78(out) else ("E7.5",)
 
 _T73 = {1: ("1.65", "1.55", "1.54", "11.66", "7.09", "3.74", "2.69", "212.73", "141.03", "141.06"),
         2: ("1.87", "1.61", "1.65", "11.66", "7.09", "3.74", "2.70", "209.71", None, None),
         3: ("1.46", "1.48", "1.46", "11.66", "7.09", "3.74", "2.68", "219.95", "219.93", "219.93"),
         4: ("1.44", "1.48", "1.45", "11.66", "7.09", "3.74", "2.68", "228.24", "228.22", "228.22")}
 for cfg, texts in _T73.items():
-    _add("Table 7.3", str(cfg), FULL_LABELS, FULL_OUTPUTS, texts, cfg, "sky", extra_of=_E75)
+    _add("Table 7.3", str(cfg), FULL_LABELS, FULL_OUTPUTS, texts, cfg, "sky", extra_of=_E75,
+         erratum_of=_E78)
 
 _G_K1_ROW = ("2.04", "2.77", "3.47", "7.80", "11.35", None, None, "281.95", "281.95", "281.92")
 _add("Table 7.4", "G + K_1", FULL_LABELS, FULL_OUTPUTS, _G_K1_ROW, 3, None)
@@ -115,7 +124,7 @@ _add("Table 7.4", "G + K_sky", FULL_LABELS, FULL_OUTPUTS,
      ("2.19", "1.76", "1.83", "11.09", "6.76", "3.52", "2.56", None, None, None),
      None, "sky")
 _add("Table 7.4", "G + K_1 + K_sky", FULL_LABELS, FULL_OUTPUTS, _T73[3], 3, "sky",
-     extra_of=_E75)
+     extra_of=_E75, erratum_of=_E78)
 
 _T75 = {1: ("0.36", "0.51", "0.54", "10.27", "10.70", "3.82", "3.97", "99.29", "66.21", "66.02"),
         2: ("0.37", "0.52", "0.55", "10.27", "10.70", "3.82", "3.97", "144.04", None, None),

@@ -48,7 +48,11 @@ for _key, (_table, _err, _rows) in _TABLES.items():
             _notes = MODEL_READINGS + ("E1", _err) + (("E8.1", "E8.2") if _key in ("8.1", "8.2")
                                                       else ("E8.1",))
             if _key == "8.3":
-                _notes += ("E8.6",)            # the level above gamma_opt, not printed
+                _notes += ("E8.6",)            # the LMI's level and solution point, not printed
+            if _key == "8.4":
+                _notes += ("E8.7",)            # the record, bound and LMI point, not printed
+            if _key == "8.2" and _out.startswith("V_"):
+                _notes += ("E8.8",)            # lead: A1 holds the middle actuator
             PUBLISHED.append(Published(
                 _table, _row, _label, _value, display_unit(_out), _dec,
                 ("ch8_rms", _key, _piezo, _out), 8, tuple(dict.fromkeys(_notes))))
