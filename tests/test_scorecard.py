@@ -317,12 +317,12 @@ def test_a_reading_follows_the_constants_fitted_under_it(rows):
 
 def test_rests_on_is_the_counterfactual(rows, published):
     """An ok entry rests on a chosen reading exactly when some other candidate of
-    the reading puts it outside its allowance; a miss rests on all its chosen readings."""
+    the reading puts it outside its allowance; only an ok entry rests on anything."""
     for r in rows:
         assert set(r["rests_on"]) <= set(r["chosen_readings"])
         assert set(r["counterfactual"]) == set(r["chosen_readings"])
         if r["status"] != "ok":
-            assert r["rests_on"] == r["chosen_readings"]
+            assert r["rests_on"] == []
             continue
         e = published[r["key"]]
         for rid, alts in r["counterfactual"].items():

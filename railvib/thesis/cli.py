@@ -13,7 +13,8 @@ from __future__ import annotations
 import json
 
 from . import cache
-from .rows import CLASSES, format_headline, format_table, headline, select
+from .rows import (CLASSES, SORTS, TIERS, format_headline, format_summary, format_table,
+                   headline, select, sort)
 
 __all__ = ["main"]
 
@@ -41,7 +42,17 @@ def main(argv=None) -> int:
                         help="only this chapter (repeatable)")
     parser.add_argument("--status", choices=("ok", "miss", "erratum", "fitted"),
                         action="append", help="only entries with this status (repeatable)")
-    parser.add_argument("--summary", action="store_true", help="print the headline only")
+    parser.add_argument("--tier", choices=TIERS, action="append",
+                        help="only entries of this tier: a prediction ok on forced readings, "
+                        "ok resting on a chosen reading, or missing; or one of the other "
+                        "classes (repeatable)")
+    parser.add_argument("--class", dest="classes", choices=CLASSES, action="append",
+                        help="only entries of this class (repeatable)")
+    parser.add_argument("--sort", choices=list(SORTS), default="thesis",
+                        help="row order: thesis order (default), largest relative deviation "
+                        "first, or farthest outside its allowance first")
+    parser.add_argument("--summary", action="store_true",
+                        help="print the headline, a line per chapter and the five worst misses")
     parser.add_argument("--update-dependencies", action="store_true",
                         help="recompute depends_on by perturbation and store it")
     args = parser.parse_args(argv)
@@ -71,15 +82,15 @@ def main(argv=None) -> int:
         print(f"wrote {scorecard.DEPENDENCIES_FILE}")
         return 0
     all_rows = _all_rows()
-    rows = select(all_rows, args.chapter, args.status)
+    rows = sort(select(all_rows, args.chapter, args.status, args.tier, args.classes), args.sort)
     if not rows and not args.json:
         print(why_empty(args.chapter, args.status))
         return 0
     filters = "; ".join(f"{name} {', '.join(map(str, sorted(set(v))))}"
-                        for name, v in (("chapter", args.chapter), ("status", args.status)) if v)
+                        for name, v in (("chapter", args.chapter), ("status", args.status),
+                                        ("tier", args.tier), ("class", args.classes)) if v)
     if args.summary:
-        print(format_headline(headline(rows)) if not filters else
-              f"{filters}: " + format_headline(headline(rows)))
+        print(format_summary(rows) if not filters else f"{filters}: " + format_summary(rows))
     elif args.json:
         print(json.dumps(rows, indent=1, ensure_ascii=False, allow_nan=False))
     elif filters:

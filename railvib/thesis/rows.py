@@ -7,19 +7,102 @@ Standard library only (no model is imported), so that the command line
 
 from __future__ import annotations
 
-__all__ = ["CLASSES", "CAUSE_KINDS", "select", "headline", "format_headline", "format_table",
-           "allowed_at"]
+__all__ = ["CLASSES", "CAUSE_KINDS", "TIERS", "tier", "select", "sort", "SORTS", "headline",
+           "format_headline", "format_summary", "format_table", "chapter_lines", "worst_lines",
+           "over_allowance", "allowed_at"]
 
 
-def select(rows: list[dict], chapters=None, status=None) -> list[dict]:
-    """The rows of some chapters and/or statuses (all when None)."""
-    if chapters is not None:
-        chapters = set(chapters)
-        rows = [r for r in rows if r["chapter"] in chapters]
-    if status is not None:
-        status = set(status)
-        rows = [r for r in rows if r["status"] in status]
+def tier(row: dict) -> str:
+    """``"ok-forced"``, ``"ok-chosen"`` (within tolerance, resting on a chosen
+    reading) or ``"miss"`` for a prediction; its class otherwise."""
+    if row["class"] != "prediction":
+        return row["class"]
+    if row["status"] == "miss":
+        return "miss"
+    return "ok-chosen" if row["rests_on"] else "ok-forced"
+
+
+#: The tiers of :func:`tier`: three for the predictions, then the other classes.
+TIERS = ("ok-forced", "ok-chosen", "miss") + tuple(c for c in ("reprint", "echo", "derived",
+                                                               "erratum", "fitted"))
+
+
+def select(rows: list[dict], chapters=None, status=None, tiers=None, classes=None) -> list[dict]:
+    """The rows of some chapters, statuses, tiers (:func:`tier`) and/or
+    classes (all when None)."""
+    for values, get in ((chapters, lambda r: r["chapter"]), (status, lambda r: r["status"]),
+                        (tiers, tier), (classes, lambda r: r["class"])):
+        if values is not None:
+            values = set(values)
+            rows = [r for r in rows if get(r) in values]
     return rows
+
+
+def over_allowance(row: dict) -> float:
+    """|deviation| / allowed: above 1 the entry misses."""
+    return abs(row["deviation"]) / row["allowed"] if row["allowed"] else float("inf")
+
+
+#: Sort keys of the command line: name -> key function (thesis order is the rows' own).
+SORTS = {"thesis": None, "deviation": lambda r: -abs(r["relative"] or 0.0),
+         "over-allowance": lambda r: -over_allowance(r)}
+
+
+def sort(rows: list[dict], by: str = "thesis") -> list[dict]:
+    """The rows in thesis order, or by largest relative deviation, or by
+    largest deviation over allowance (:data:`SORTS`)."""
+    if by not in SORTS:
+        raise ValueError(f"sort must be one of {list(SORTS)}, got {by!r}")
+    return list(rows) if SORTS[by] is None else sorted(rows, key=SORTS[by])
+
+
+def chapter_lines(rows: list[dict]) -> list[str]:
+    """One line per chapter: its predictions by tier and its misses by cause."""
+    out = []
+    for ch in sorted({r["chapter"] for r in rows}):
+        these = [r for r in rows if r["chapter"] == ch]
+        h = headline(these)
+        if not h["prediction"]:
+            out.append(f"chapter {ch}: no predictions ({h['entries']} entries: "
+                       + ", ".join(f"{h[c]} {c}" for c in CLASSES if h[c]) + ")")
+            continue
+        causes = ", ".join(f"{n} {k}" for k, n in sorted(h["causes"].items(), key=_cause_order))
+        out.append(f"chapter {ch}: {h['ok']} of {h['prediction']} predictions within tolerance "
+                   f"({h['ok_forced']} forced, {h['ok_chosen']} resting on chosen readings), "
+                   f"{h['miss']} miss" + (f" ({causes})" if causes else ""))
+    return out
+
+
+def worst_lines(rows: list[dict], n: int = 5) -> list[str]:
+    """The ``n`` missing predictions farthest outside their allowance, each with its cause."""
+    missed = sort([r for r in rows if r["class"] == "prediction" and r["status"] == "miss"],
+                  "over-allowance")[:n]
+    out = []
+    for r in missed:
+        c = r.get("cause") or {}
+        rel = "" if r["relative"] is None else f"{100 * r['relative']:+.1f} %, "
+        out.append(f"  {r['key']}: printed {_fmt(r['thesis'])}, railvib {_fmt(r['reproduced'])} "
+                   f"{r['unit']} ({rel}{over_allowance(r):.1f} x its allowance); "
+                   f"{c.get('kind', '?')}" + (f" {c['record']}" if c.get("record") else "")
+                   + f": {c.get('why', '')}")
+    return out
+
+
+def format_summary(rows: list[dict], all_rows: list[dict] | None = None) -> str:
+    """The headline, a line per chapter and the five worst misses, with the
+    vocabulary explained in one line (the command line's ``--summary``)."""
+    h = headline(rows)
+    lines = [format_headline(h), "", *chapter_lines(rows), ""]
+    worst = worst_lines(rows)
+    if worst:
+        lines += ["the five misses farthest outside their allowance:", *worst, ""]
+    lines.append("a prediction is a printed number the model computes that is not a reprint, "
+                 "an echo of inputs, a derived percentage, an erratum or a fitted target; "
+                 "'forced' and 'chosen' readings are how railvib reads an equation that "
+                 "does not reproduce the tables as printed (chosen: picked because it "
+                 "matches); a miss's cause is an input the thesis does not print, a lead "
+                 "(a hypothesis that reproduces it) or unexplained")
+    return "\n".join(lines)
 
 
 #: The classes of a scorecard entry, each entry in exactly one (railvib.thesis.scorecard
@@ -102,6 +185,13 @@ def _fmt(value: float) -> str:
     return f"{value:.3e}"
 
 
+def _notes(r: dict) -> str:
+    c = r.get("cause")
+    cause = [c["kind"] + (f" {c['record']}" if c["record"] else "")] if c else []
+    return ", ".join(cause + r["errata"] + [f"{n}*" for n in r["rests_on"]]
+                     + [h for h in r["hypotheses"] if not c or h != c["record"]])
+
+
 def format_table(rows: list[dict], footer: str | None = None) -> str:
     """Plain-text table of scorecard rows; ``footer`` (default: the headline
     of those rows) closes it."""
@@ -111,14 +201,16 @@ def format_table(rows: list[dict], footer: str | None = None) -> str:
     for r in rows:
         rel = "" if r["relative"] is None else f"{100 * r['relative']:+.1f}"
         allowed = f"{100 * r['allowed'] / abs(r['thesis']):.1f}" if r["thesis"] else ""
-        notes = r["errata"] + [f"{n}*" if n in r["chosen_readings"] else n
-                               for n in r["readings"]] + r["hypotheses"]
+        notes = _notes(r)
         body.append([r["table"], r["row"], r["column"], _fmt(r["thesis"]),
                      _fmt(r["reproduced"]), r["unit"], rel, allowed,
                      r["status"] + (" (beyond strict)" if r["beyond_strict"] else ""),
-                     r["class"], ",".join(notes)])
+                     r["class"], notes])
     widths = [max(len(str(x)) for x in col) for col in zip(head, *body)]
     line = lambda cells: "  ".join(str(c).ljust(w) for c, w in zip(cells, widths)).rstrip()
     out = [line(head), line(["-" * w for w in widths])] + [line(b) for b in body]
-    out += ["", "notes: * marks a chosen reading", footer or format_headline(headline(rows))]
+    out += ["", "notes: the entry's own cause if it misses (unprinted, lead or unexplained, "
+            "with its record), the errata that concern it, and the chosen readings it "
+            "rests on (marked *); the readings every entry shares are not repeated "
+            "(--json lists them)", footer or format_headline(headline(rows))]
     return "\n".join(out)

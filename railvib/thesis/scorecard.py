@@ -291,7 +291,7 @@ def _rows(p, cal, deps, counter=None) -> list[dict]:
         readings = _readings(e, elasticities)
         chosen = [n for n in readings if errata.get(n).basis == "chosen"]
         rests = (_rests_on(e, chosen, elasticities, uncertainties, counter)
-                 if status == "ok" else chosen)
+                 if status == "ok" else [])
         rows.append({
             "key": e.key, "chapter": e.chapter, "table": e.table, "row": e.row,
             "column": e.column, "thesis": e.thesis, "reproduced": value, "unit": e.unit,
