@@ -113,10 +113,39 @@ def test_cli_filters_by_chapter_and_status():
 
 
 def test_cli_summary_and_table(rows):
-    assert _cli("--summary").strip() == scorecard.format_headline(scorecard.headline(rows))
+    from railvib.thesis import rows as scorecard_rows
+    summary = _cli("--summary").strip().splitlines()
+    h = scorecard.headline(rows)
+    assert summary[-1] == scorecard.format_headline(h)
+    assert summary[-1].endswith(f"Unexplained misses: {h['unexplained']}")
+    chapters = sorted({r["chapter"] for r in rows})
+    assert [l.split(":")[0] for l in summary if l.startswith("chapter ")] == \
+        [f"chapter {c}" for c in chapters]
+    worst = [l for l in summary if l.startswith("  ")]
+    assert len(worst) == 5
+    farthest = max((r for r in rows if r["class"] == "prediction" and r["status"] == "miss"),
+                   key=scorecard_rows.over_allowance)
+    assert worst[0].startswith(f"  {farthest['key']}:") and farthest["cause"]["kind"] in worst[0]
     table = scorecard.format_table(rows)
     assert table.splitlines()[-1] == scorecard.format_headline(scorecard.headline(rows))
     assert len(table.splitlines()) == len(rows) + 5
+
+
+def test_cli_tier_class_and_sort(rows):
+    out = _strict_loads(_cli("--json", "--tier", "ok-chosen"))
+    assert out and all(r["class"] == "prediction" and r["status"] == "ok" and r["rests_on"]
+                       for r in out)
+    assert len(out) == scorecard.headline(rows)["ok_chosen"]
+    out = _strict_loads(_cli("--json", "--class", "erratum", "--chapter", "7"))
+    assert out and all(r["class"] == "erratum" and r["chapter"] == 7 for r in out)
+    out = _strict_loads(_cli("--json", "--tier", "miss", "--sort", "over-allowance"))
+    ratios = [abs(r["deviation"]) / r["allowed"] for r in out]
+    assert ratios == sorted(ratios, reverse=True) and min(ratios) > 1
+    table = _cli("--status", "miss", "--chapter", "8").splitlines()
+    # the notes name each miss's own cause, not the readings every entry shares
+    body = [l for l in table if l.startswith("Table 8.")]
+    assert body and all(("unprinted" in l) or ("unexplained" in l) or ("lead" in l) for l in body)
+    assert not any("E6,E7,E8,E9" in l for l in body)
 
 
 def test_cli_filtered_footer_says_what_is_shown_and_the_whole_headline(rows):

@@ -96,7 +96,7 @@ class Record:
 _R = Record
 RECORDS: tuple[Record, ...] = (
     _R("E1", "reading", "the track's white-noise intensity is half of (3.16)'s "
-       "(2 pi)^2 Omega v (one-sided spectrum)", "half the printed intensity in every RMS",
+       "(2π)² Ω v (one-sided spectrum)", "half the printed intensity in every RMS",
        basis="forced", anchor="(3.9) is a one-sided spectrum, and one-sided S belongs to white noise of intensity S/2; the passive rigid row of Table 6.1 has no free parameter"),
     _R("E2", "erratum", "Table 4.1 and Table 6.1 print different RMS values for the same "
        "passive rigid vehicle (left acceleration, left and right deflection)",
@@ -106,8 +106,8 @@ RECORDS: tuple[Record, ...] = (
        "it holds",
        basis="forced", anchor="Table 4.1 prints the same passive values under the right labels"),
     _R("E4", "reading", "the eigenvalue table's 'Freq.' is the undamped natural frequency "
-       "|lambda|/2 pi", "|lambda|/2 pi",
-       basis="forced", anchor="|lambda|/2 pi of the printed eigenvalues gives the printed 'Freq.' in every row"),
+       "|λ|/2π", "|λ|/2π",
+       basis="forced", anchor="|λ|/2π of the printed eigenvalues gives the printed 'Freq.' in every row"),
     _R("E5", "hypothesis", "the body-bounce eigenvalue would need a heavier body than the "
        "one that reproduces every RMS table", "Appendix A's body mass; the entries stay "
        "judged"),
@@ -143,7 +143,7 @@ RECORDS: tuple[Record, ...] = (
     _R("E6.1", "reading", "the LQR input weight after (6.35) is printed R = D'D; "
        "expanding (6.33) gives R = D' Q_y D", "R = D' Q_y D",
        basis="forced", anchor="expanding the cost (6.33)"),
-    _R("E6.2", "reading", "the Kalman filter's W (6.39) is the printed (2 pi)^2 Omega v, "
+    _R("E6.2", "reading", "the Kalman filter's W (6.39) is the printed (2π)² Ω v, "
        "twice the intensity of the RMS analysis (E1)", "printed W in the filter",
        basis="forced", anchor="(6.39) as printed"),
     _R("E6.3", "reading", "typos: (6.30) lists dq1, dq1, dq2, dq2; (6.22)-(6.23) omit "
@@ -170,7 +170,7 @@ RECORDS: tuple[Record, ...] = (
        proof="e71_locus"),
     _R("E7.2", "erratum", "Table 7.1, configuration 1: four printed numbers of each mode "
        "cannot all belong to one eigenvalue. Mode 1: the real and imaginary parts and the "
-       "damping agree with each other, the frequency 8.83 Hz is not their |lambda|/2 pi "
+       "damping agree with each other, the frequency 8.83 Hz is not their |λ|/2π "
        "(8.62 Hz). Mode 2: with the imaginary part 146, the real part -16.6 means a damping of "
        "0.113 and the damping 0.122 a real part near -17.9; the frequency (23.4 Hz) fits "
        "either, so which of the two is misprinted cannot be told",
@@ -227,7 +227,7 @@ RECORDS: tuple[Record, ...] = (
        "and differ from the caption of Fig. 8.17", "the caption's complete set",
        basis="forced", anchor="only the caption's set is complete (the text has no k_z2)"),
     _R("E8.6", "unprinted", "Table 8.3's H-infinity controllers are solved by LMI (section "
-       "8.4); the level above the optimal gamma and which of the LMI's many controllers at "
+       "8.4); the level above the optimal γ and which of the LMI's many controllers at "
        "that level the solver returned are not printed", "the central (Riccati) controller at "
        "a level calibrated to each row's centre acceleration (railvib.thesis.calibrations)"),
     _R("E8.7", "unprinted", "Table 8.4 is an MPC run on a time record whose length, seed, "

@@ -144,7 +144,9 @@ def e78_property(p: VehicleParams | None = None, cal=None) -> dict:
             for out, label in zip(RIGID_OUTPUTS, _RIGID_LABELS):
                 a = _printed(f"{alone[k2][0]} | {alone[k2][1]} | {label}")
                 b = _printed(f"{table} | {row} | {label}")
-                printed[(f"{table} vs {alone[k2][0]}", row, out, k2)] = b.thesis / a.thesis - 1
+                pair = (f"{table} vs {alone[k2][0]}" if table != alone[k2][0]
+                        else f"{table}, both rows")
+                printed[(pair, row, out, k2)] = b.thesis / a.thesis - 1
                 if k2 != "sky":
                     unit_ok.append(abs(b.thesis - a.thesis) <= 10.0 ** (-b.decimals) + 1e-12)
     model = {}

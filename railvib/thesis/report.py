@@ -314,7 +314,8 @@ def scorecard_figure(rows: list[dict], ncols: int = 2, clip: tuple = (1e-3, 1e3)
     return fig
 
 
-_UNITS = {"gain_product": "N m", "centre_spacing": "m", "lever_arm": "m"}
+_UNITS = {"gain_product": "N m", "centre_spacing": "m", "lever_arm": "m",
+          "hinf_level C_1": "-", "hinf_level C_2": "-"}
 
 
 def calibration_frame(cal=None, rows: list[dict] | None = None) -> pd.DataFrame:

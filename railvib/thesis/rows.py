@@ -89,10 +89,11 @@ def worst_lines(rows: list[dict], n: int = 5) -> list[str]:
 
 
 def format_summary(rows: list[dict], all_rows: list[dict] | None = None) -> str:
-    """The headline, a line per chapter and the five worst misses, with the
-    vocabulary explained in one line (the command line's ``--summary``)."""
+    """A line per chapter, the five worst misses, the vocabulary in one line,
+    and last the headline, which ends with the count of unexplained misses
+    (the command line's ``--summary``)."""
     h = headline(rows)
-    lines = [format_headline(h), "", *chapter_lines(rows), ""]
+    lines = [*chapter_lines(rows), ""]
     worst = worst_lines(rows)
     if worst:
         lines += ["the five misses farthest outside their allowance:", *worst, ""]
@@ -102,6 +103,7 @@ def format_summary(rows: list[dict], all_rows: list[dict] | None = None) -> str:
                  "does not reproduce the tables as printed (chosen: picked because it "
                  "matches); a miss's cause is an input the thesis does not print, a lead "
                  "(a hypothesis that reproduces it) or unexplained")
+    lines += ["", format_headline(h)]
     return "\n".join(lines)
 
 
@@ -149,16 +151,21 @@ def headline(rows: list[dict]) -> dict:
 def format_headline(h: dict) -> str:
     """The headline sentence of the counts ``h`` (:func:`headline`)."""
     readings = ", ".join(f"{rid} {n}" for rid, n in h["by_reading"].items())
-    beyond = (f"{h['beyond_strict']} of them" if h["beyond_strict"] else "none")
+    beyond = str(h["beyond_strict"]) if h["beyond_strict"] else "none"
+    causes = ", ".join(f"{n} {_CAUSE_WORDS.get(k, k)}"
+                       for k, n in sorted(h["causes"].items(), key=_cause_order))
     return (f"{h['ok']} of {h['prediction']} predictions within tolerance: "
             f"{h['ok_forced']} on forced readings alone, {h['ok_chosen']} resting on chosen "
-            f"readings" + (f" ({readings})" if readings else "") + f"; {h['miss']} miss ("
-            + ", ".join(f"{n} {k}" for k, n in sorted(h["causes"].items(), key=_cause_order))
-            + f"); {beyond} within tolerance only through the propagated uncertainty of the "
-            f"calibrated constants. Apart: {h['fitted']} fitted, {h['reprint']} reprints, "
-            f"{h['erratum']} errata, {h['echo']} echoes of inputs, {h['derived']} derived "
-            f"percentages ({h['derived_ok']} within the strict rule); {h['entries']} entries "
-            f"in all. Unexplained misses: {h['unexplained']}")
+            f"readings" + (f" ({readings})" if readings else "") + f"; {beyond} of them only "
+            f"through the propagated uncertainty of the calibrated constants. {h['miss']} miss"
+            + (f" ({causes})" if causes else "") + f". Apart: {h['fitted']} fitted, "
+            f"{h['reprint']} reprints, {h['erratum']} errata, {h['echo']} echoes of inputs, "
+            f"{h['derived']} derived percentages ({h['derived_ok']} within the strict rule); "
+            f"{h['entries']} entries in all. Unexplained misses: {h['unexplained']}")
+
+
+_CAUSE_WORDS = {"unprinted": "on an unprinted input", "lead": "with a lead",
+                "unexplained": "unexplained"}
 
 
 #: Order of the cause kinds in the headline.
