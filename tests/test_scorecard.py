@@ -16,7 +16,7 @@ FIELDS = {"key", "chapter", "table", "row", "column", "thesis", "reproduced", "u
           "deviation", "relative", "allowed", "allowance", "beyond_strict", "tolerance",
           "depends_on", "elasticities", "status", "class", "readings", "chosen_readings",
           "hypotheses", "errata", "duplicate_of", "identical_to", "echo_of", "derived",
-          "counted", "rests_on", "counterfactual", "cause"}
+          "counted", "rests_on", "counterfactual", "cause", "reading_bases"}
 STATUSES = {"ok", "miss", "erratum", "fitted"}
 
 
@@ -328,6 +328,10 @@ def test_chosen_readings_are_readings_with_a_chosen_basis(rows):
         assert set(r["chosen_readings"]) <= set(r["readings"])
         for rid in r["readings"]:
             assert (rid in r["chosen_readings"]) == (errata.get(rid).basis == "chosen")
+        assert set(r["reading_bases"]) == set(r["readings"])
+        for rid, basis in r["reading_bases"].items():
+            rec = errata.get(rid)
+            assert basis.split()[0] == rec.basis and (("proof" in basis) == bool(rec.proof))
     every = {rid for r in rows for rid in r["chosen_readings"]}
     assert {"E5.2", "E6.4"} <= every
     # E7.1 and E8.3 are forced (tests/test_proofs.py holds E7.1's proof)

@@ -81,6 +81,7 @@ _H2_FORCES = (
     "track intensity halved or doubled, the sensor noise x0.1 or x10, the force weights "
     "+-10 %, the quadratic reading of the weights: each moves the accelerations first)")
 
+#: The causes of the misses, in the order they are tried (the first match wins).
 RULES: tuple[Rule, ...] = (
     Rule("Section 4.6 eigenvalues", "unexplained",
          "the body-bounce eigenvalue needs a heavier or softer-sprung body than the Appendix A "

@@ -19,7 +19,7 @@ Candidates (the first of each record's ``candidates`` is the book's):
   has no solution is reported as such (``None`` values).
 * E6.4, the corner of the real actuator's lag: Tables 6.4-6.5's real-actuator
   entries recomputed with the corner of each candidate
-  (:data:`railvib.thesis.ch6.LAG_CORNER_CANDIDATES`).
+  (``railvib.thesis.ch6.LAG_CORNER_CANDIDATES``).
 
 Cached on disk with the scorecard (:mod:`railvib.thesis.cache`).
 """
@@ -43,7 +43,7 @@ def _chosen_ids() -> tuple:
 #: The chosen readings, each with its candidates (the book's first).
 CHOSEN = {rid: errata.get(rid).candidates for rid in _chosen_ids()}
 
-#: E6.4's candidate labels -> keys of :data:`railvib.thesis.ch6.LAG_CORNER_CANDIDATES`
+#: E6.4's candidate labels -> keys of ``railvib.thesis.ch6.LAG_CORNER_CANDIDATES``
 #: (in that dict's order: the printed Hz, the number as rad/s, the bore pole).
 _E64_KEYS = dict(zip(("230 Hz", "230 rad/s", "bore pole"), ch6.LAG_CORNER_CANDIDATES))
 

@@ -292,6 +292,9 @@ def _rows(p, cal, deps, counter=None) -> list[dict]:
         chosen = [n for n in readings if errata.get(n).basis == "chosen"]
         rests = (_rests_on(e, chosen, elasticities, uncertainties, counter)
                  if status == "ok" else [])
+        bases = {rid: errata.get(rid).basis + (f" (proof {errata.get(rid).proof})"
+                                               if errata.get(rid).proof else "")
+                 for rid in readings}
         rows.append({
             "key": e.key, "chapter": e.chapter, "table": e.table, "row": e.row,
             "column": e.column, "thesis": e.thesis, "reproduced": value, "unit": e.unit,
@@ -303,7 +306,8 @@ def _rows(p, cal, deps, counter=None) -> list[dict]:
             "tolerance": "propagated" if allow["propagated"] else "strict",
             "depends_on": sorted(elasticities), "elasticities": elasticities,
             "status": status, "class": klass,
-            "readings": readings, "chosen_readings": chosen, "rests_on": rests,
+            "readings": readings, "reading_bases": bases, "chosen_readings": chosen,
+            "rests_on": rests,
             "counterfactual": {rid: {c: alt.get(e.key) for c, alt in counter.get(rid, {}).items()}
                                for rid in chosen},
             "hypotheses": _kind_notes(e, "hypothesis"),
@@ -347,8 +351,9 @@ def entries(chapters=None, status=None) -> list[dict]:
         Keys ``key, chapter, table, row, column, thesis, reproduced, unit,
         deviation, relative, allowed, allowance`` (``{"strict": s,
         "propagated": {constant: part}}``), ``beyond_strict, tolerance,
-        depends_on, elasticities, status, class, readings, chosen_readings,
-        rests_on, counterfactual, hypotheses, errata, duplicate_of,
+        depends_on, elasticities, status, class, readings, reading_bases
+        (``{reading: "forced" | "forced (proof NAME)" | "chosen"}``),
+        chosen_readings, rests_on, counterfactual, hypotheses, errata, duplicate_of,
         identical_to, echo_of, derived, counted, cause`` (module doc;
         ``cause`` is None unless the entry misses). ``relative`` is None for
         a printed zero.
