@@ -5,7 +5,7 @@ one reruns a chapter with your own parameters.
     python3 dev.py book    # create .venv from requirements-lock.txt, execute
                            # the chapters and build _build/html/index.html
     python3 dev.py test    # same environment, then the whole test suite
-    python3 dev.py run CHAPTER [-p NAME VALUE]...
+    python3 dev.py run CHAPTER [-p NAME VALUE | -p NAME=VALUE]...
                            # execute one chapter (number, e.g. 6, or notebook
                            # name, e.g. ch6_active_suspension) with the given
                            # values in its parameters cell; writes the executed
@@ -243,8 +243,12 @@ def chapter_notebook(chapter: str) -> Path:
     for nb in available:
         if (m and re.fullmatch(rf"ch{int(m.group(1))}_.*", nb.stem)) or nb.stem == name:
             return nb
-    numbers = [nb.stem for nb in available]
-    raise UsageError(f"no chapter {chapter!r}; choose a number or one of: {', '.join(numbers)}")
+    numbered = sorted((int(m.group(1)), nb.stem) for nb in available
+                      if (m := re.fullmatch(r"ch(\d+)_.*", nb.stem)))
+    others = [nb.stem for nb in available if not re.fullmatch(r"ch\d+_.*", nb.stem)]
+    raise UsageError(f"no chapter {chapter!r}; the chapters are "
+                     + ", ".join(f"{n} ({stem})" for n, stem in numbered)
+                     + (f"; other pages by name: {', '.join(others)}" if others else ""))
 
 
 def notebook_parameters(nb_path: Path) -> dict:
@@ -330,6 +334,38 @@ def coerce(name: str, text: str, default):
     expected = {"number": "a number", "int": "an integer", "bool": "True or False",
                 "list": "a list", "str": "a string"}.get(want, f"a {want}")
     raise UsageError(f"parameter {name}: {text!r} is not {expected} like its default {default!r}")
+
+
+def parameter_pairs(args: list) -> tuple[list, list]:
+    """``(pairs, rest)``: the ``-p NAME VALUE`` and ``-p NAME=VALUE`` of
+    ``args`` as ``(name, text)`` pairs, and the other arguments.
+
+    Read before argparse, which would take a VALUE such as ``-1e-7`` for an
+    option; a VALUE is taken as given, whatever it starts with.
+    """
+    pairs, rest, i = [], [], 0
+    while i < len(args):
+        arg = args[i]
+        if arg in ("-p", "--parameter") or arg.startswith("--parameter="):
+            given = [arg.split("=", 1)[1]] if arg.startswith("--parameter=") else []
+            words = given + args[i + 1:i + 3 - len(given)]
+            if words and "=" in words[0]:
+                name, text = words[0].split("=", 1)
+                i += 1 + (not given)
+            elif len(words) == 2 and not given:
+                name, text = words
+                i += 3
+            else:
+                raise UsageError(f"{arg} needs NAME VALUE or NAME=VALUE")
+            if text.startswith("--"):
+                raise UsageError(f"{arg} {name}: needs a VALUE before the option {text}")
+            if not name.isidentifier():
+                raise UsageError(f"{arg} {name}: not a parameter name")
+            pairs.append((name, text))
+        else:
+            rest.append(arg)
+            i += 1
+    return pairs, rest
 
 
 def check_parameters(nb_path: Path, pairs) -> dict:
@@ -442,8 +478,8 @@ def rerun(args: list) -> None:
         description="Execute one chapter with your own parameters (papermill) and write the "
                     "executed notebook and an HTML page under _build/runs/.")
     parser.add_argument("chapter", help="chapter number (6) or notebook name (ch6_active_suspension)")
-    parser.add_argument("-p", "--parameter", nargs=2, action="append", default=[],
-                        metavar=("NAME", "VALUE"),
+    # -p is read by parameter_pairs (a VALUE may start with '-'); declared for --help.
+    parser.add_argument("-p", "--parameter", metavar="NAME VALUE | NAME=VALUE",
                         help="set a parameter of the chapter's parameters cell; VALUE is a "
                              "Python literal of the default's type (repeatable)")
     parser.add_argument("--list", action="store_true", help="list the parameters and stop")
@@ -451,6 +487,10 @@ def rerun(args: list) -> None:
     parser.add_argument("--timeout", type=float, default=None,
                         help="seconds a cell may run (default: the chapter's budget in "
                              "tools/notebooks.py)")
+    try:
+        pairs, args = parameter_pairs(args)
+    except UsageError as exc:
+        parser.error(str(exc))
     opts = parser.parse_args(args)
     try:
         nb_path = chapter_notebook(opts.chapter)
@@ -458,7 +498,7 @@ def rerun(args: list) -> None:
             for name, default in notebook_parameters(nb_path).items():
                 print(f"{name} = {shown_value(default)}")
             return
-        params = check_parameters(nb_path, opts.parameter)
+        params = check_parameters(nb_path, pairs)
         py = ensure_env()
         check_values(py, params)
     except UsageError as exc:

@@ -23,14 +23,68 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 
-__all__ = ["VehicleParams", "thesis_defaults", "GRAVITY"]
+__all__ = ["VehicleParams", "Range", "thesis_defaults", "describe", "physical_range",
+           "out_of_range", "GRAVITY"]
 
 #: Acceleration of gravity used to express accelerations in %g (m/s^2).
 GRAVITY = 9.81
 
 
-def _src(text: str, unit: str) -> dict:
-    return {"source": text, "unit": unit}
+@dataclass(frozen=True)
+class Range:
+    """The values a parameter is meant to take, and why.
+
+    Parameters
+    ----------
+    low, high : float
+        Bounds in the parameter's SI unit, both included unless
+        ``low_open`` (then ``low`` itself is excluded: "positive").
+    reason : str
+        What the range stands for, in words.
+    low_open : bool
+        Exclude ``low``.
+
+    Examples
+    --------
+    >>> r = Range(0.0, 1e-5, "real track", low_open=True)
+    >>> r.contains(2.5e-7), r.contains(0.0), r.describe("m")
+    (True, False, '0-1e-05 m, 0 excluded')
+    >>> Range(10 / 3.6, 500 / 3.6, "passenger service").refusal("km/h", 3.6)
+    'is outside 10-500 km/h'
+    """
+
+    low: float
+    high: float
+    reason: str
+    low_open: bool = False
+
+    def contains(self, value) -> bool:
+        """Whether ``value`` is a finite number within the range."""
+        if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                or not math.isfinite(value):
+            return False
+        return (value > self.low if self.low_open else value >= self.low) and value <= self.high
+
+    def describe(self, unit: str = "", scale: float = 1.0) -> str:
+        """The range in words, its bounds times ``scale`` (``"10-500 km/h"``)."""
+        def shown(x):
+            x *= scale
+            return str(int(x)) if float(x).is_integer() and abs(x) < 1e10 else f"{x:.4g}"
+        lo, hi = shown(self.low), shown(self.high)
+        if math.isinf(self.high):
+            return f"{'above' if self.low_open else 'at least'} {lo} {unit}".rstrip()
+        return f"{lo}-{hi} {unit}".rstrip() + (f", {lo} excluded" if self.low_open else "")
+
+    def refusal(self, unit: str = "", scale: float = 1.0) -> str:
+        """What a value outside the range is told, without the reason
+        (``"is outside 10-500 km/h"``, ``"must be above 0"``)."""
+        verb = "must be" if math.isinf(self.high) else "is outside"
+        return f"{verb} {self.describe(unit, scale)}"
+
+
+def _src(text: str, unit: str, low: float, high: float, reason: str,
+         low_open: bool = False) -> dict:
+    return {"source": text, "unit": unit, "range": Range(low, high, reason, low_open)}
 
 
 @dataclass(frozen=True)
@@ -41,7 +95,10 @@ class VehicleParams:
     masses, suspension elements, geometry, running speed, track roughness and
     body flexibility. All fields are SI. Use :func:`dataclasses.replace` to
     make a variant; the constructor checks every value. The source of each
-    default is stored in the field metadata (see :func:`describe`).
+    default is stored in the field metadata (see :func:`describe`), with the
+    physical :class:`Range` the field is meant for (:func:`physical_range`,
+    :func:`out_of_range`: checked where a user types a vehicle, not by the
+    constructor, so that a study may go beyond it on purpose).
 
     Parameters
     ----------
@@ -118,45 +175,71 @@ class VehicleParams:
     ValueError: bogie_spacing (30.0 m) must be shorter than body_length (27.0 m)
     """
 
-    body_mass: float = field(default=38000.0, metadata=_src("App. A, M_v", "kg"))
-    bogie_mass: float = field(default=2500.0, metadata=_src("App. A, M_b", "kg"))
+    body_mass: float = field(
+        default=38000.0, metadata=_src("App. A, M_v", "kg", 10e3, 100e3,
+                                       "a railway car body, empty to crush-laden"))
+    bogie_mass: float = field(
+        default=2500.0, metadata=_src("App. A, M_b", "kg", 500.0, 10e3,
+                                      "the frame of a passenger bogie"))
     body_pitch_inertia: float = field(
-        default=2.31e6, metadata=_src("App. A, I_vc", "kg m^2"))
+        default=2.31e6, metadata=_src(
+            "App. A, I_vc", "kg m^2", 5e4, 2e7,
+            "a 10-100 t body 10-40 m long (about M_v L_v^2 / 12)"))
     primary_stiffness_per_axle: float = field(
-        default=4.935e6, metadata=_src("App. A, K_p (per axle)", "N/m"))
+        default=4.935e6, metadata=_src(
+            "App. A, K_p (per axle)", "N/m", 1e5, 1e8,
+            "the primary springs of one axle of a passenger bogie"))
     primary_damping_per_axle: float = field(
-        default=0.05074e6, metadata=_src("App. A, B_p (per axle)", "N s/m"))
+        default=0.05074e6, metadata=_src(
+            "App. A, B_p (per axle)", "N s/m", 1e3, 1e6,
+            "the primary dampers of one axle of a passenger bogie"))
     axles_per_bogie: int = field(
         default=2,
         metadata=_src("one lumped wheelset stands for a two-axle bogie; the "
                       "bogie-bounce eigenvalue of section 4.6 requires it "
-                      "(errata page)", "-"))
+                      "(errata page)", "-", 1, 4, "a bogie has one to four axles"))
     secondary_stiffness: float = field(
-        default=1.016e6, metadata=_src("App. A, K_s (per bogie)", "N/m"))
+        default=1.016e6, metadata=_src(
+            "App. A, K_s (per bogie)", "N/m", 1e4, 1e7, "the air springs of one bogie"))
     secondary_area_stiffness: float = field(
-        default=0.0, metadata=_src("App. A, K_a (per bogie)", "N/m"))
+        default=0.0, metadata=_src(
+            "App. A, K_a (per bogie)", "N/m", 0.0, 1e7,
+            "the air springs of one bogie (zero: no area stiffness)"))
     reservoir_stiffness: float = field(
-        default=0.508e6, metadata=_src("App. A, K_sr (per bogie)", "N/m"))
+        default=0.508e6, metadata=_src(
+            "App. A, K_sr (per bogie)", "N/m", 1e4, 1e7, "the air-spring reservoirs of one bogie"))
     reservoir_damping: float = field(
         default=0.06411e6,
         metadata=_src("App. A, B_sr (per bogie; printed unit MN/m is MN s/m)",
-                      "N s/m"))
+                      "N s/m", 1e3, 1e6, "the orifices of one bogie's air springs"))
     bogie_spacing: float = field(
-        default=19.0, metadata=_src("App. A, L_bc (bogie centres)", "m"))
+        default=19.0, metadata=_src("App. A, L_bc (bogie centres)", "m", 2.0, 35.0,
+                                    "the bogie centres of a railway car"))
     body_length: float = field(
         default=27.0,
         metadata=_src("App. A, L_v; also the beam length, since the body centre "
-                      "is the candidate position x = 13.5 m of section 5.3", "m"))
+                      "is the candidate position x = 13.5 m of section 5.3", "m",
+                      5.0, 40.0, "railway car bodies"))
     speed: float = field(
-        default=198.0 / 3.6, metadata=_src("App. A and ch. 3, 198 km/h", "m/s"))
+        default=198.0 / 3.6,
+        metadata=_src("App. A and ch. 3, 198 km/h", "m/s", 10 / 3.6, 500 / 3.6,
+                      "the speeds the model is meant for: passenger service, 10-500 km/h, "
+                      "for which the thesis's linear model of the car is made"))
     track_roughness: float = field(
-        default=2.5e-7, metadata=_src("section 3.1.1, Omega_v", "m"))
+        default=2.5e-7,
+        metadata=_src("section 3.1.1, Omega_v", "m", 0.0, 1e-5,
+                      "from a perfect track to a very poor one; rougher track would drive "
+                      "the suspension beyond its travel, where the linear model no longer "
+                      "holds", low_open=True))
     first_bending_frequency: float = field(
         default=8.45,
         metadata=_src("section 4.6 eigenvalue table and section 8.3 "
-                      "(first flexible mode 8.45 Hz)", "Hz"))
+                      "(first flexible mode 8.45 Hz)", "Hz",
+                      2.0, 30.0, "the first bending mode of a railway car body, above its "
+                      "rigid-body modes"))
     bending_damping: float = field(
-        default=0.05, metadata=_src("section 4.6, 5 % modal damping", "-"))
+        default=0.05, metadata=_src("section 4.6, 5 % modal damping", "-", 0.0, 0.5,
+                                    "the structural damping of a car body, a few per cent"))
 
     def __post_init__(self) -> None:
         positive = ["body_mass", "bogie_mass", "body_pitch_inertia",
@@ -281,3 +364,50 @@ def describe(p: VehicleParams) -> list[dict]:
                      "unit": f.metadata.get("unit", ""),
                      "source": f.metadata.get("source", "")})
     return rows
+
+
+def physical_range(name: str) -> Range:
+    """The :class:`Range` a :class:`VehicleParams` field is meant to take.
+
+    Raises
+    ------
+    KeyError
+        For a name that is not a field.
+    """
+    for f in dataclasses.fields(VehicleParams):
+        if f.name == name:
+            return f.metadata["range"]
+    raise KeyError(name)
+
+
+def out_of_range(p: VehicleParams) -> list[tuple[str, str]]:
+    """The fields of ``p`` outside their physical range, each with the sentence
+    saying so.
+
+    The constructor of :class:`VehicleParams` checks what the equations
+    need (signs, the bogies on the body); this checks what the model is
+    meant for, for inputs a user types (the benchmark's vehicle file, the
+    chapters' knobs). Studies may still go beyond it on purpose.
+
+    Returns
+    -------
+    list of (str, str)
+        ``(field, "speed = 277.8 m/s is outside 2.778-138.9 m/s (...)")``
+        in field order; empty when every field is within its range.
+
+    Examples
+    --------
+    >>> from dataclasses import replace
+    >>> out_of_range(thesis_defaults())
+    []
+    >>> [name for name, _ in out_of_range(replace(thesis_defaults(), speed=1e6))]
+    ['speed']
+    """
+    bad = []
+    for f in dataclasses.fields(p):
+        r, value = f.metadata["range"], getattr(p, f.name)
+        unit = "" if f.metadata["unit"] == "-" else f.metadata["unit"]
+        if not r.contains(value):
+            shown = f"{value!r} {unit}".rstrip()
+            bad.append((f.name, f"{f.name} = {shown} {r.refusal(unit)} ({r.reason})"))
+    return bad

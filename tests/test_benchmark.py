@@ -133,6 +133,16 @@ BAD = {
     "vehicle value": ("v.toml", "speed = 60.0\n\nbody_mass = -3.0\n",
                       ["line 3", "body_mass must be a positive finite number"]),
     "vehicle type": ("v.toml", "speed = \"fast\"\n", ["line 1", "speed must be a number"]),
+    "vehicle table": ("v.toml", "# my car\n[vehicle]\nspeed = 60.0\n",
+                      ["line 2", "'vehicle' is a table", "at the top level"]),
+    "vehicle range": ("v.toml", "body_mass = 45000.0\nspeed = 1e6\n",
+                      ["line 2", "speed = 1000000.0 m/s is outside 2.778-138.9 m/s",
+                       "10-500 km/h"]),
+    "gain width": ("c.py", "import numpy as np\nfrom railvib.controllers.design import "
+                   "state_feedback\n\n\ndef controller(setup):\n"
+                   "    return state_feedback('narrow', np.zeros((2, 10)), ['u_L', 'u_R'])\n",
+                   ["line 6", "gain of shape (2, 10)", "the plant has 14 states",
+                    "must be (2, 14)"]),
     "signal name": ("c.py", "import control\n\ndef controller(setup):\n"
                     "    k = control.ss([[-1.0]], [[1.0]], [[-1e3]], [[0.0]],\n"
                     "                   inputs=['acc_X'], outputs=['u_L'], name='typo')\n"
@@ -167,6 +177,25 @@ def test_bad_files_are_refused_naming_file_and_line(case, tmp_path, capsys):
     for piece in expected:
         assert piece in message, (piece, message)
     assert not out.exists()                       # nothing written
+
+
+def test_a_full_width_gain_is_accepted(tmp_path):
+    f = tmp_path / "full.py"
+    f.write_text("import numpy as np\nfrom railvib.controllers.design import state_feedback\n\n"
+                 "def controller(setup):\n    n = setup.plant().nstates\n"
+                 "    return state_feedback('full', np.zeros((2, n)), ['u_L', 'u_R'])\n")
+    assert benchmark.load_controller(f, benchmark.setup_for()).gain.shape == (2, 14)
+
+
+def test_the_report_names_the_vehicle_file_as_given_or_relative(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    inputs = benchmark.prepare(vehicle_file=VEHICLE.resolve(), names="passive")
+    bench = benchmark.run(inputs, draws=0)
+    first = benchmark.conditions(bench)[0]
+    assert first.startswith("vehicle: the vehicle of examples/my_vehicle.toml: ")
+    assert str(ROOT) not in first
+    monkeypatch.chdir(tmp_path)                 # not below the current directory: as given
+    assert str(VEHICLE.resolve()) in benchmark.conditions(bench)[0]
 
 
 def test_unknown_design_name_gets_the_nearest(capsys):

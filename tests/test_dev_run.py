@@ -76,13 +76,44 @@ def test_bad_values_are_refused_in_the_knobs_unit(dev, capsys, tmp_path):
     err = rejected_value(dev, capsys, tmp_path, "6", "-p", "speed_kmh", "-5")
     assert "speed_kmh = -5.0" in err and "km/h" in err and "m/s" not in err
     err = rejected_value(dev, capsys, tmp_path, "6", "-p", "n_modes", "0")
-    assert "n_modes = 0" in err and ">= 1" in err
+    assert "n_modes = 0 is outside 1-20" in err
     err = rejected_value(dev, capsys, tmp_path, "8", "-p", "hinf_margin", "0.9")
     assert "hinf_margin = 0.9" in err
     # several bad knobs are named together
     err = rejected_value(dev, capsys, tmp_path, "4", "-p", "track_roughness", "0",
                          "-p", "bending_damping", "1.5")
     assert "track_roughness = 0.0" in err and "bending_damping = 1.5" in err
+
+
+def test_negative_and_out_of_range_values_are_refused_before_anything_runs(dev, capsys, tmp_path):
+    """argparse would read -1e-7 as an option; -p NAME VALUE and -p NAME=VALUE
+    both reach the knob's range check, which names the knob and its range."""
+    for argv in (["6", "-p", "track_roughness", "-1e-7"], ["6", "-p", "track_roughness=-1e-7"]):
+        err = rejected_value(dev, capsys, tmp_path, *argv)
+        assert "track_roughness = -1e-07 is outside 0-1e-05 m, 0 excluded" in err
+    for argv in (["6", "-p", "speed_kmh", "1e6"], ["6", "--parameter=speed_kmh=1e6"]):
+        err = rejected_value(dev, capsys, tmp_path, *argv)
+        assert "speed_kmh = 1000000.0 is outside 10-500 km/h (the speeds the model is meant " \
+               "for)" in err
+    err = rejected_value(dev, capsys, tmp_path, "6", "-p", "n_modes", "500")
+    assert "n_modes = 500 is outside 1-20" in err
+
+
+def test_parameter_pairs(dev):
+    pairs, rest = dev.parameter_pairs(["6", "-p", "a", "-1", "-p", "b=-2e-7", "--list",
+                                       "--parameter", "c", "3", "--parameter=d=[1, 2]"])
+    assert pairs == [("a", "-1"), ("b", "-2e-7"), ("c", "3"), ("d", "[1, 2]")]
+    assert rest == ["6", "--list"]
+    for bad in (["-p", "a"], ["-p"], ["-p", "a", "--out"], ["-p", "1x", "2"]):
+        with pytest.raises(dev.UsageError):
+            dev.parameter_pairs(bad)
+
+
+def test_an_unknown_chapter_lists_the_numbers(dev, capsys):
+    err = rejected(dev, capsys, "99")
+    assert "no chapter '99'" in err
+    assert "3 (ch3_assessment)" in err and "10 (ch10_beyond)" in err
+    assert "benchmark" in err            # the other pages, by name
 
 
 def test_list_prints_values_as_typed(dev, capsys):

@@ -2,7 +2,10 @@ from dataclasses import replace
 
 import pytest
 
-from railvib.params import VehicleParams, thesis_defaults, describe
+import dataclasses
+
+from railvib.params import (Range, VehicleParams, describe, out_of_range, physical_range,
+                           thesis_defaults)
 
 
 def test_defaults_carry_appendix_a(p):
@@ -43,3 +46,27 @@ def test_bogie_spacing_longer_than_body_raises():
 def test_every_field_documents_unit_and_source(p):
     rows = describe(p)
     assert rows and all(r["unit"] and r["source"] for r in rows)
+
+
+def test_every_field_has_a_physical_range_holding_the_thesis_value(p):
+    for f in dataclasses.fields(p):
+        r = physical_range(f.name)
+        assert isinstance(r, Range) and r.reason and r.low < r.high, f.name
+        assert r.contains(getattr(p, f.name)), f.name
+    assert out_of_range(p) == []
+    with pytest.raises(KeyError):
+        physical_range("mass")
+
+
+def test_out_of_range_names_the_field_its_range_and_reason(p):
+    q = replace(p, speed=1e6, body_mass=5e5)
+    bad = dict(out_of_range(q))
+    assert list(bad) == ["body_mass", "speed"]            # field order
+    assert bad["speed"].startswith("speed = 1000000.0 m/s is outside 2.778-138.9 m/s (")
+    assert "10-500 km/h" in bad["speed"]
+    assert "is outside 10000-100000 kg" in bad["body_mass"]
+    # the constructor keeps accepting it: the range is for what users type
+    assert q.speed == 1e6
+    roughness = physical_range("track_roughness")
+    assert roughness.low_open and not roughness.contains(0.0) and roughness.contains(1e-5)
+    assert not physical_range("speed").contains(float("nan"))

@@ -68,10 +68,57 @@ def test_knob_rules_refuse_a_bad_value_by_name(name):
 
 def test_knob_messages_use_the_knobs_unit():
     with pytest.raises(ValueError) as info:
-        rerun.check_knobs({"speed_kmh": -5.0, "n_modes": 3})
-    assert str(info.value) == "speed_kmh = -5.0 must be a positive finite number (km/h)"
+        rerun.check_knobs({"speed_kmh": 1e6, "n_modes": 3})
+    assert str(info.value) == ("speed_kmh = 1000000.0 is outside 10-500 km/h "
+                               "(the speeds the model is meant for)")
     with pytest.raises(KeyError, match="sped_kmh"):
         rerun.check_knobs({"sped_kmh": 250.0})
+
+
+#: Knobs whose values are names, not numbers of a range.
+CHOICES = {"backend"}
+
+
+def _nudged(x, up):
+    """A number just beyond ``x`` (relative 1e-6; 1 for an integer bound)."""
+    if isinstance(x, int):
+        return x + (1 if up else -1)
+    return x + (1 if up else -1) * max(abs(x) * 1e-6, 1e-300)
+
+
+@pytest.mark.parametrize("name", sorted(set(rerun.KNOBS) - CHOICES))
+def test_every_knob_has_a_range_whose_bounds_hold(name):
+    """Every numeric knob declares its physical range and reason, accepts its
+    bounds (a closed one) and refuses a value just beyond each, naming the
+    range."""
+    knob = rerun.KNOBS[name]
+    r = knob.range
+    assert r is not None and r.reason and r.low < r.high
+    integer = isinstance(r.low, int) and isinstance(r.high, int)
+    # bounds as a reader types them (km/h bounds are 10.000000000000002 after the scaling)
+    low, high = (r.low, r.high) if integer else (round(r.low, 9), round(r.high, 9))
+    if not r.low_open:
+        assert knob.check(low) is None, (name, low)
+    if math.isfinite(r.high):
+        assert knob.check(high) is None, (name, high)
+        too_high = knob.check(_nudged(high, up=True))
+        assert too_high and r.describe(knob.unit) in too_high and r.reason in too_high
+    below = knob.check(low if r.low_open else _nudged(low, up=False))
+    assert below and r.reason in below, (name, below)
+    assert knob.check(float("nan")) and knob.check(float("inf"))
+
+
+def test_speed_range_is_the_vehicles_in_km_h():
+    from railvib.params import physical_range
+    si = physical_range("speed")
+    assert (si.low * 3.6, si.high * 3.6) == pytest.approx((10.0, 500.0))
+    rerun.check_knobs({"speed_kmh": 10.0, "track_roughness": 1e-5, "n_modes": 20})
+    rerun.check_knobs({"speed_kmh": 500})
+    for bad in ({"speed_kmh": 9.99}, {"speed_kmh": 500.01}, {"track_roughness": -1e-7},
+                {"track_roughness": 1.1e-5}, {"n_modes": 21}, {"seed": 2 ** 32},
+                {"lqg_q1": float("inf")}):
+        with pytest.raises(ValueError, match=rf"^{next(iter(bad))} = "):
+            rerun.check_knobs(bad)
 
 
 def test_display_value_is_what_one_would_type():

@@ -108,8 +108,9 @@ def check(setup: Setup, design: Design) -> list[str]:
     setup's plant (never the track inputs), be continuous (the covariance is
     that of a continuous loop;
     :meth:`railvib.controllers.design.Design.continuous` applies a sampled
-    gain continuously), and its gain may not have more columns than the
-    plant has states.
+    gain continuously), and its gain must have one column per plant state
+    (:func:`~railvib.controllers.design.close` would let a narrower gain act
+    on the first states only, which a user's gain is never meant to do).
     """
     G = setup.plant()
     outputs, inputs = list(G.output_labels), [s for s in G.input_labels
@@ -131,9 +132,12 @@ def check(setup: Setup, design: Design) -> list[str]:
     if discrete:
         problems.append(f"has discrete-time block(s) {discrete}; the benchmark assesses "
                         "continuous loops")
-    if design.gain is not None and design.gain.shape[1] > G.nstates:
-        problems.append(f"has a gain with {design.gain.shape[1]} columns; the plant has "
-                        f"{G.nstates} states")
+    if design.gain is not None and design.gain.shape[1] != G.nstates:
+        rows, cols = design.gain.shape
+        problems.append(f"has a state-feedback gain of shape ({rows}, {cols}), {rows} input(s) "
+                        f"by {cols} state(s); the plant has {G.nstates} states, so the gain "
+                        f"must be ({rows}, {G.nstates}), one column per plant state in the "
+                        "order of setup.plant().state_labels")
     return problems
 
 

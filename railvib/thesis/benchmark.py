@@ -37,9 +37,12 @@ units; the other fields keep the thesis's values::
     speed = 69.444               # m/s (250 km/h)
 
 An unknown name is refused with the nearest valid ones (``difflib``); a
-value that is not a number is refused naming the field; a number the
-vehicle refuses gets :class:`~railvib.params.VehicleParams`'s own message,
-naming the field.
+``[table]`` (such as ``[vehicle]``) or a value that is not a number is
+refused naming the field; a number the vehicle refuses gets
+:class:`~railvib.params.VehicleParams`'s own message, and one outside the
+field's physical range (:func:`railvib.params.out_of_range`: a speed of
+10-500 km/h in m/s, masses, stiffnesses and dampings of a railway car) is
+refused with that range and its reason, each naming the field.
 
 The controller file
 -------------------
@@ -86,7 +89,7 @@ import numpy as np
 from .. import __version__, robustness, signals
 from ..controllers.design import Design
 from ..model import TRACK_INPUTS
-from ..params import GRAVITY, VehicleParams, thesis_defaults
+from ..params import GRAVITY, VehicleParams, out_of_range, thesis_defaults
 from ..setup import Setup
 from ..studies import benchmark as study
 from . import beyond, designs as registry
@@ -117,8 +120,12 @@ def _where(path: Path, line: int | None) -> str:
 
 
 def _key_line(text: str, key: str) -> int | None:
-    """Line (1-based) where ``key`` is assigned in TOML ``text``."""
-    pattern = re.compile(rf"^[ \t]*([\"']?){re.escape(key)}\1[ \t]*=", re.M)
+    """Line (1-based) where ``key`` is assigned in TOML ``text``, or where
+    it opens a table (``[key]``, ``[[key]]``, ``[key.sub]``) or a dotted
+    key (``key.sub = ...``)."""
+    k = re.escape(key)
+    name = rf"(?:\"{k}\"|'{k}'|{k})"
+    pattern = re.compile(rf"^[ \t]*(?:{name}[ \t]*[=.]|\[\[?[ \t]*{name}[ \t]*[\].])", re.M)
     m = pattern.search(text)
     return text.count("\n", 0, m.start()) + 1 if m else None
 
@@ -144,9 +151,10 @@ def read_vehicle(path) -> VehicleParams:
     Raises
     ------
     BenchmarkInputError
-        A missing or unreadable file, invalid TOML, an unknown name (with
-        the nearest valid names), a value that is not a number, or a value
-        the vehicle refuses (its message, naming the field).
+        A missing or unreadable file, invalid TOML, a table, an unknown
+        name (with the nearest valid names), a value that is not a number,
+        a value the vehicle refuses (its message, naming the field) or one
+        outside the field's physical range; with the file and line.
     """
     path = Path(path)
     try:
@@ -162,6 +170,12 @@ def read_vehicle(path) -> VehicleParams:
         raise BenchmarkInputError(f"{path}: not a valid TOML file: {exc}") from None
     for key, value in data.items():
         line = _key_line(text, key)
+        if isinstance(value, (dict, list)) and not isinstance(value, bool):
+            kind = "a table" if isinstance(value, dict) else "an array"
+            raise BenchmarkInputError(
+                f"{_where(path, line)}: {key!r} is {kind}; a vehicle file sets "
+                "railvib.params.VehicleParams fields at the top level, as 'name = number' "
+                "lines without a [section] header")
         if key not in VEHICLE_FIELDS:
             near = difflib.get_close_matches(key, VEHICLE_FIELDS, 3)
             hint = (f"did you mean {', '.join(near)}?" if near else
@@ -175,11 +189,16 @@ def read_vehicle(path) -> VehicleParams:
                 f"{_where(path, line)}: {key} must be a number ({_unit(key)}, SI), "
                 f"got {kind} {value!r}")
     try:
-        return dataclasses.replace(thesis_defaults(), **data)
+        vehicle = dataclasses.replace(thesis_defaults(), **data)
     except ValueError as exc:
         named = [k for k in data if re.search(rf"\b{re.escape(k)}\b", str(exc))]
         line = _key_line(text, named[0]) if named else None
         raise BenchmarkInputError(f"{_where(path, line)}: {exc}") from None
+    outside = out_of_range(vehicle)
+    if outside:
+        raise BenchmarkInputError("; ".join(f"{_where(path, _key_line(text, name))}: {why}"
+                                            for name, why in outside))
+    return vehicle
 
 
 def _raised(exc: BaseException, path: Path, what: str) -> BenchmarkInputError:
@@ -532,6 +551,15 @@ def _largest(values: dict, prefix: str):
     return max(v) if v else None
 
 
+def _shown(path) -> str:
+    """A file as the report names it: relative to the current directory when
+    it lies below it, else as given."""
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
 def conditions(bench: Benchmark) -> list[str]:
     """Lines saying what the run was: vehicle (fields that differ from the
     thesis's), operating point, piezo elements, actuators, limits, Monte
@@ -541,8 +569,8 @@ def conditions(bench: Benchmark) -> list[str]:
     units = {f.name: f.metadata.get("unit", "") for f in dataclasses.fields(VehicleParams)}
     changed = [f"{k} = {getattr(p, k):g} {units[k]} (thesis {getattr(thesis, k):g})"
                for k in VEHICLE_FIELDS if getattr(p, k) != getattr(thesis, k)]
-    where = (f"the vehicle of {inp.vehicle_file}: " + "; ".join(changed)) if inp.vehicle_file \
-        else "the thesis's vehicle"
+    where = (f"the vehicle of {_shown(inp.vehicle_file)}: " + "; ".join(changed)) \
+        if inp.vehicle_file else "the thesis's vehicle"
     cfg, lim, r = s.configuration, s.limits, bench.ranges
     lines = [f"vehicle: {where}",
              f"at {p.speed * 3.6:.4g} km/h, track roughness {p.track_roughness:g} m, "

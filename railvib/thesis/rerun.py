@@ -31,7 +31,7 @@ from typing import Callable
 
 import pandas as pd
 
-from railvib.params import VehicleParams, thesis_defaults
+from railvib.params import Range, VehicleParams, physical_range, thesis_defaults
 from railvib.signals import display_unit
 
 __all__ = ["THESIS_SPEED_KMH", "THESIS_ROUGHNESS", "CHAPTERS", "KNOBS", "Knob", "check_knobs",
@@ -70,64 +70,64 @@ CHAPTERS = {
 
 @dataclasses.dataclass(frozen=True)
 class Knob:
-    """What a parameters-cell name means: its unit (as the reader types it)
-    and the rule a value must meet, checked before a chapter runs.
+    """What a parameters-cell name means: its unit (as the reader types it),
+    the physical range a value must lie in and why, checked before a
+    chapter runs.
 
     ``check(value)`` returns None for a good value and otherwise the reason,
-    phrased in the knob's own unit (``"must be a positive finite number of
-    km/h"``)."""
+    phrased in the knob's own unit (``"is outside 10-500 km/h (the speeds
+    the model is meant for)"``). ``range`` is that range in the knob's unit
+    (None for a choice among names, such as a backend)."""
 
     unit: str
     check: Callable[[object], str | None]
+    range: Range | None = None
 
 
 def _number(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
-def _positive(unit):
-    return Knob(unit, lambda v: None if _number(v) and v > 0 else
-                f"must be a positive finite number{' of ' + unit if unit else ''}")
+def _ranged(unit: str, low: float, high: float, reason: str, *, integer: bool = False,
+            low_open: bool = False) -> Knob:
+    """A knob whose values are the numbers (or integers) of one range."""
+    r = Range(low, high, reason, low_open)
+    what = "an integer" if integer else f"a finite number{' of ' + unit if unit else ''}"
 
-
-def _non_negative(unit):
-    return Knob(unit, lambda v: None if _number(v) and v >= 0 else
-                f"must be a finite number >= 0{' (' + unit + ')' if unit else ''}")
-
-
-def _integer(low, high=None, what="an integer"):
     def check(v):
-        ok = isinstance(v, int) and not isinstance(v, bool) and v >= low and (high is None or v <= high)
-        return None if ok else f"must be {what} from {low}" + (f" to {high}" if high else " up")
-    return check
+        if not _number(v) or (integer and not isinstance(v, int)):
+            return f"must be {what} ({r.describe(unit)}: {reason})"
+        return None if r.contains(v) else f"{r.refusal(unit)} ({reason})"
+    return Knob(unit, check, r)
 
 
-def _vehicle_field(field: str, unit: str, scale: float = 1.0) -> Knob:
-    """A knob that is a :class:`~railvib.params.VehicleParams` field (times
-    ``scale``): the vehicle's own validation decides, its message is
-    re-worded in the knob's unit."""
+def _weight(unit: str = "") -> Knob:
+    return _ranged(unit, 0.0, math.inf, "a weight or gain of the design: positive and finite",
+                   low_open=True)
+
+
+def _vehicle_field(field: str, unit: str, per_si: float = 1.0, reason: str | None = None) -> Knob:
+    """A knob that is a :class:`~railvib.params.VehicleParams` field times
+    ``per_si`` (km/h per m/s): the field's physical range
+    (:func:`railvib.params.physical_range`) in the knob's unit, then the
+    vehicle's own validation."""
+    si = physical_range(field)
+    reason = reason or si.reason
+    r = Range(si.low * per_si, si.high * per_si, reason, si.low_open)
+
     def check(v):
         if not _number(v):
-            return f"must be a finite number of {unit}"
+            return f"must be a finite number of {unit}" if unit else "must be a finite number"
+        if not si.contains(v / per_si):      # compared in SI, as the chapter converts it
+            return f"{si.refusal(unit, per_si)} ({reason})"
         try:
-            dataclasses.replace(thesis_defaults(), **{field: v * scale})
+            dataclasses.replace(thesis_defaults(), **{field: v / per_si})
         except ValueError as exc:
-            reason = str(exc).split(", got")[0]
-            reason = reason[len(field):].strip() if reason.startswith(field) else reason
-            return f"{reason} ({unit})" if unit else reason
+            reason_ = str(exc).split(", got")[0]
+            reason_ = reason_[len(field):].strip() if reason_.startswith(field) else reason_
+            return f"{reason_} ({unit})" if unit else reason_
         return None
-    return Knob(unit, check)
-
-
-def _n_modes(v):
-    from railvib.model import vehicle
-    if not (isinstance(v, int) and not isinstance(v, bool)):
-        return "must be an integer >= 1"
-    try:
-        vehicle(thesis_defaults(), flexible=True, n_modes=v)
-    except ValueError as exc:
-        return str(exc).split(", got")[0].replace("n_modes ", "")
-    return None
+    return Knob(unit, check, r)
 
 
 def _backend(v):
@@ -135,40 +135,60 @@ def _backend(v):
     return None if v in BACKENDS else f"must be one of {', '.join(BACKENDS)}"
 
 
-#: Every name a parameters cell may hold, with its unit and rule (one
-#: declaration; ``tests/test_rerun.py`` checks that every chapter's knobs are here).
+_BODY = thesis_defaults().body_length
+
+#: Every name a parameters cell may hold, with its unit and physical range
+#: (one declaration; ``tests/test_rerun.py`` checks that every chapter's
+#: knobs are here). A value within its range can still make a loop unstable;
+#: the chapter then stops at the cell that needs a stable one and says so.
 KNOBS: dict[str, Knob] = {
-    "speed_kmh": _vehicle_field("speed", "km/h", 1 / 3.6),
+    "speed_kmh": _vehicle_field("speed", "km/h", 3.6, "the speeds the model is meant for"),
     "track_roughness": _vehicle_field("track_roughness", "m"),
-    "n_modes": Knob("", _n_modes),
-    "seed": Knob("", _integer(0, what="an integer")),
-    "record_length": _positive("s"),
+    "n_modes": _ranged("", 1, 20, "bending modes kept in the body: the 20th is above 1 kHz on "
+                       "the thesis's body, far beyond the ride, and the chapters' time budgets "
+                       "are set for small models", integer=True),
+    "seed": _ranged("", 0, 2 ** 32 - 1, "a 32-bit seed of numpy's random generators",
+                    integer=True),
+    "record_length": _ranged("s", 10.0, 10_000.0, "long enough for a steady RMS, short enough "
+                             "for the record to be held in memory at its 2 ms step"),
     "first_bending_frequency": _vehicle_field("first_bending_frequency", "Hz"),
     "bending_damping": _vehicle_field("bending_damping", ""),
-    "force_demand_kN": _positive("kN"),
-    "demand_frequency": _positive("Hz"),
-    "disturbance_velocity": _positive("m/s"),
-    "element_length": Knob("m", lambda v: None if _number(v) and 0 < v < thesis_defaults().body_length
-                           else "must be a length in m between 0 and the body length"),
-    "fixed_sensor": Knob("m", lambda v: None if _number(v) and 0 <= v <= thesis_defaults().body_length
-                         else "must be a position in m on the body (0 to the body length)"),
-    "search_step": _positive("m"),
-    "skyhook_cb": _non_negative("N s/m"),
-    "skyhook_c1": _non_negative(""),
-    "lqg_q1": _positive("(s^2/m)^2"),
-    "lqg_q2": _positive("1/m^2"),
-    "lag_corner": _positive("rad/s"),
-    "figure_configuration": Knob("", _integer(1, 4, "a placement configuration")),
-    "voltage_limit": _positive("V"),
-    "k_u1": _positive(""),
-    "k_u2": _positive(""),
-    "hinf_margin": Knob("", lambda v: None if _number(v) and v > 1 else
-                        "must be a number > 1 (the level over the optimal one)"),
-    "mpc_gamma2": _positive(""),
-    "n_draws": Knob("", _integer(1, what="a whole number of draws")),
+    "force_demand_kN": _ranged("kN", 0.0, 10.0, "the force of one suspension actuator (the "
+                               "thesis's limit is 4 kN)", low_open=True),
+    "demand_frequency": _ranged("Hz", 0.0, 100.0, "a demand within and just above the ride "
+                                "band", low_open=True),
+    "disturbance_velocity": _ranged("m/s", 0.0, 2.0, "a suspension's extension velocity on "
+                                    "track", low_open=True),
+    "element_length": _ranged("m", 0.0, 5.0, "a piezo element bonded to the body, much shorter "
+                              "than the body (the thesis's stack is 0.194 m)", low_open=True),
+    "fixed_sensor": _ranged("m", 0.0, _BODY, "a position on the body, from its front end"),
+    "search_step": _ranged("m", 0.025, 2.0, "the grid of the placement search: its three-element "
+                           "search grows with the cube of the number of positions, and a "
+                           "finer grid does not fit the chapter's time budget"),
+    "skyhook_cb": _ranged("N s/m", 0.0, 1e6, "a skyhook damping per actuator (the thesis's "
+                          "1.2e5 N s/m already asks for most of the actuators' 4 kN)",
+                          low_open=True),
+    "skyhook_c1": _ranged("", 0.0, 20.0, "the pitch-to-bounce ratio (the thesis tries 2 and 4)",
+                          low_open=True),
+    "lqg_q1": _weight("(s^2/m)^2"),
+    "lqg_q2": _weight("1/m^2"),
+    "lag_corner": _ranged("rad/s", 1.0, 1e5, "the corner of a suspension actuator's lag, from a "
+                          "very slow actuator to an almost ideal one"),
+    "figure_configuration": _ranged("", 1, 4, "the thesis's four piezo configurations",
+                                    integer=True),
+    "voltage_limit": _ranged("V", 10.0, 10_000.0, "the voltage range of a piezo stack (the "
+                             "thesis's is 1000 V)"),
+    "k_u1": _weight(),
+    "k_u2": _weight(),
+    "hinf_margin": _ranged("", 1.0, 10.0, "the design level over the optimal one: above it, "
+                           "and close enough for the design to be an H-infinity one",
+                           low_open=True),
+    "mpc_gamma2": _weight(),
+    "n_draws": _ranged("", 1, 2000, "Monte Carlo vehicles per controller; the chapter's time "
+                       "budget is set for the default", integer=True),
     "backend": Knob("", _backend),
-    "bandwidth_factor": Knob("", lambda v: None if _number(v) and v >= 1 else
-                             "must be a number >= 1 (the corner's spread factor)"),
+    "bandwidth_factor": _ranged("", 1.0, 10.0, "the spread factor of the actuator corner (1: "
+                                "the nominal corner)"),
 }
 
 
