@@ -400,29 +400,64 @@ except (ValueError, KeyError) as exc:
 """
 
 
+#: A text/plain that is only an object's repr (a figure, a Markdown object, a
+#: matplotlib artist returned by a cell's last line): not a result to print.
+_REPR = re.compile(r"<[\w.]+(?: object)?(?: at 0x[0-9a-f]+| size [^>]*)?>|"
+                   r"(?:Text|Line2D|Legend)\(.*\)|\[<matplotlib\..*\]", re.S)
+_TABLE_NAME = re.compile(r"""["']((?:Table|Fig\.?|Figs\.?) \d+\.\d+[^"']*)["']""")
+
+
 def _text(cell) -> list:
+    """The text a cell shows: its printed lines, the source of the Markdown
+    it displays, its results' text; a figure as "[figure]", a bare repr
+    (``<Figure size ...>``, ``Text(...)``) not at all."""
     lines = []
     for out in cell.get("outputs", []):
+        data = out.get("data", {})
         if out.get("output_type") == "stream" and out.get("name") == "stdout":
             text = "".join(out["text"])
-        elif out.get("output_type") in ("execute_result", "display_data"):
-            text = "".join(out.get("data", {}).get("text/plain", ""))
-        else:
+        elif out.get("output_type") not in ("execute_result", "display_data"):
             continue
+        elif "text/markdown" in data:
+            text = "".join(data["text/markdown"])
+        elif any(mime.startswith("image/") for mime in data):
+            text = "[figure]"
+        else:
+            text = "".join(data.get("text/plain", ""))
+            if _REPR.fullmatch(text.strip()):
+                continue
         lines += text.rstrip("\n").splitlines()
     return lines
+
+
+def _heading(cell) -> str | None:
+    """The last Markdown heading of a cell, without its #s."""
+    found = [line.lstrip("#").strip() for line in "".join(cell["source"]).splitlines()
+             if re.match(r"#{1,6} ", line)]
+    return found[-1] if found else None
 
 
 def summary(nb_path: Path, max_lines: int = 60) -> list:
     """The chapter's headline numbers: the text of the cell tagged ``your-run``
     (your values beside the thesis's conditions), then the outputs of the cells
     tagged nbval-check-output (the checked comparisons with the thesis); the
-    last cell's text output if neither exists."""
+    last cell's text output if neither exists.
+
+    Each checked block is named above it: by the table it prints (a string
+    such as "Table 8.1" in the cell's code, as ``print_table("Table 8.1")``),
+    else by the section heading it sits under; a name is said once for
+    consecutive blocks."""
     nb = json.loads(Path(nb_path).read_text(encoding="utf-8"))
-    code = [c for c in nb["cells"] if c["cell_type"] == "code"]
     tags = lambda c: c.get("metadata", {}).get("tags", [])
-    yours = [c for c in code if "your-run" in tags(c)]
-    checked = [c for c in code if "nbval-check-output" in tags(c)]
+    named, heading = [], None
+    for cell in nb["cells"]:
+        if cell["cell_type"] == "markdown":
+            heading = _heading(cell) or heading
+        elif cell["cell_type"] == "code":
+            table = _TABLE_NAME.search("".join(cell["source"]))
+            named.append((cell, table.group(1) if table else heading))
+    yours = [c for c, _ in named if "your-run" in tags(c)]
+    checked = [(c, name) for c, name in named if "nbval-check-output" in tags(c)]
     lines = []
     if yours:
         lines.append("your run (beside the thesis's conditions):")
@@ -430,10 +465,15 @@ def summary(nb_path: Path, max_lines: int = 60) -> list:
             lines += ["  " + line for line in _text(cell)]
     if checked:
         lines.append("checked against the thesis (always at the thesis's conditions):")
-        for cell in checked:
-            lines += ["  " + line for line in _text(cell)]
+        said = None
+        for cell, name in checked:
+            text = _text(cell)
+            if text and name and name != said:
+                lines.append(f"  {name}:")
+                said = name
+            lines += ["    " + line for line in text]
     if not lines:
-        for cell in [c for c in code if c.get("outputs")][-1:]:
+        for cell in [c for c, _ in named if c.get("outputs")][-1:]:
             lines += _text(cell)
     if len(lines) > max_lines:
         lines = lines[:max_lines] + [f"... ({len(lines) - max_lines} more lines in the notebook)"]
@@ -455,7 +495,8 @@ def check_values(py: Path, params: dict) -> None:
 
 def execute(py, nb_path: Path, params: dict, out_dir: Path, timeout: float | None) -> dict:
     """Execute ``nb_path`` with ``params`` (tools/notebooks.py, the book's
-    executor) and render it to HTML; return the record with the paths."""
+    executor) and render it to an HTML page that reads offline (its MathJax
+    in ``_static/`` of the base folder); return the record with the paths."""
     executed = out_dir / nb_path.name
     cmd = [str(py), str(ROOT / "tools" / "notebooks.py"), "one", str(nb_path), str(executed),
            "--parameters", json.dumps(params)]
@@ -467,8 +508,9 @@ def execute(py, nb_path: Path, params: dict, out_dir: Path, timeout: float | Non
         raise RuntimeError(f"executing {nb_path.name} failed (exit {proc.returncode})")
     record = json.loads(proc.stdout.strip().splitlines()[-1])
     html = out_dir / (nb_path.stem + ".html")
+    # One copy of the page's MathJax for every run under the same base folder.
     subprocess.run([str(py), str(ROOT / "tools" / "notebooks.py"), "html", str(executed),
-                    str(html)], check=True)
+                    str(html), "--assets", str(out_dir.parent / "_static")], check=True)
     return dict(record, notebook=str(executed), html=str(html))
 
 

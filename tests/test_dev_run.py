@@ -1,8 +1,6 @@
-"""``python3 dev.py run CHAPTER -p NAME VALUE``: checks before execution, and
-one rerun of chapter 3 end to end showing that the parameters reach the results."""
+"""``python3 dev.py run CHAPTER -p NAME VALUE``: checks before execution
+(a rerun end to end: tests/test_rerun_html.py)."""
 
-import json
-import re
 import sys
 from pathlib import Path
 
@@ -128,33 +126,3 @@ def test_values_are_coerced(dev):
     assert dev.check_parameters(nb, [("speed_kmh", "250"), ("seed", "3")]) == {
         "speed_kmh": 250.0, "seed": 3}
     assert isinstance(dev.check_parameters(nb, [("speed_kmh", "250")])["speed_kmh"], float)
-
-
-def velocity_psd_level(notebook):
-    nb = json.loads(Path(notebook).read_text())
-    text = "".join("".join(o.get("text", "")) for c in nb["cells"] if c["cell_type"] == "code"
-                   for o in c.get("outputs", []))
-    return float(re.search(r"velocity PSD level \(3\.9\):\s+(\S+)", text).group(1))
-
-
-@pytest.mark.slow
-def test_rerun_chapter_3_end_to_end(dev, tmp_path):
-    """Chapter 3 at 250 km/h with a 200 s record (about 15 s): the track
-    velocity PSD (3.9) scales with the speed, the simulated record length
-    appears in the checked table."""
-    nb = dev.chapter_notebook("3")
-    params = dev.check_parameters(nb, [("speed_kmh", "250"), ("record_length", "200")])
-    out = dev.run_directory(nb.stem, params, tmp_path)
-    assert out.name == "ch3_assessment-speed_kmh=250.0_record_length=200.0"
-    result = dev.execute(sys.executable, nb, params, out, None)
-    assert result["status"] == "ok" and result["error"] is None
-    assert Path(result["notebook"]).parent == out and Path(result["html"]).exists()
-    # thesis conditions: 5.4283e-04 (m/s)^2/Hz at 198 km/h; linear in speed
-    level = velocity_psd_level(result["notebook"])
-    assert level == pytest.approx(5.4283e-4 * 250 / 198, rel=1e-3)
-    html = Path(result["html"]).read_text()
-    assert "velocity PSD level (3.9):  6.8539e-04" in html
-    assert "{glue" not in html                       # glued numbers written into the prose
-    lines = dev.summary(result["notebook"])
-    assert lines[0].startswith("your run")
-    assert any("time domain (seeded record)" in line for line in lines)

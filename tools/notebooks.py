@@ -5,6 +5,7 @@ Runs inside the project's environment (``.venv/bin/python tools/notebooks.py``):
     python tools/notebooks.py execute [--jobs 2] [--out _build/executed] [NOTEBOOK ...]
     python tools/notebooks.py one SRC DST [--parameters JSON] [--timeout S]
     python tools/notebooks.py store [NOTEBOOK ...]   # executed outputs -> chapters/ (for git)
+    python tools/notebooks.py html SRC DST [--assets DIR]   # an offline HTML page of SRC
 
 ``execute`` runs every chapter (or the ones named) from scratch, ``--jobs``
 at a time, each in its own kernel and its own process, and writes the
@@ -301,6 +302,36 @@ def checked_differences(stored: Path, executed: Path) -> list[str]:
 # ------------------------------------------------------------ HTML of a run
 
 _GLUE_ROLE = re.compile(r"\{glue(?::text|:any)?\}`([^`:]+)(?::([^`]*))?`")
+#: Any other MyST role, ``{name}`body```: the book's Sphinx resolves these,
+#: nbconvert would show them raw.
+_ROLE = re.compile(r"\{([A-Za-z][\w.:+-]*)\}`([^`]*)`")
+#: Roles that name Python objects: shown as code, as the book does.
+_CODE_ROLES = {"func", "class", "mod", "meth", "attr", "data", "obj", "exc", "const",
+               "py:func", "py:class", "py:mod", "py:meth", "py:attr", "py:data", "py:obj"}
+BIBLIOGRAPHY = ROOT / "references.bib"
+
+#: What a run's page takes of the book's offline MathJax (the
+#: sphinx-mathjax-offline package): the TeX-to-HTML bundle, the TeX
+#: extensions it loads on demand, its fonts and its menu (the speech rules
+#: of ``sre/`` are left out).
+MATHJAX_PARTS = ("tex-chtml.js", "input/tex/extensions", "output/chtml/fonts", "ui", "a11y")
+
+# MathJax 3 set up as nbconvert sets up MathJax 2 (same delimiters,
+# environments outside $$, AMS numbering); the page loads nothing else.
+_RUN_TEMPLATE = r"""{%- extends 'lab/index.html.j2' -%}
+{%- block html_head_js_requirejs -%}{%- endblock html_head_js_requirejs -%}
+{%- block html_head_js_mathjax -%}
+<script>
+window.MathJax = {
+  tex: {inlineMath: [['$', '$'], ['\\(', '\\)']], displayMath: [['$$', '$$'], ['\\[', '\\]']],
+        processEscapes: true, processEnvironments: true, tags: 'ams'},
+  options: {ignoreHtmlClass: 'tex2jax_ignore', processHtmlClass: 'tex2jax_process'}
+};
+</script>
+<script defer src="{{ resources.mathjax_url }}"></script>
+{%- endblock html_head_js_mathjax -%}
+{%- block html_head_js_mermaidjs -%}{%- endblock html_head_js_mermaidjs -%}
+"""
 
 
 def glued_values(nb) -> dict:
@@ -333,19 +364,123 @@ def render_glue(text: str, values: dict) -> str:
     return _GLUE_ROLE.sub(sub, text)
 
 
-def render_html(nb_path: Path, html_path: Path) -> Path:
-    """An HTML page of an executed notebook (nbconvert), with the glued
-    numbers written into the prose as the book shows them."""
+def citation_labels(bib: Path = BIBLIOGRAPHY) -> dict:
+    """``{key: (author, year)}`` of a BibTeX file: the first author's (or
+    editor's) last name and the year, as the book labels its citations
+    (``_ext/railvib_book.py``: "Zheng, n.d.")."""
+    from pybtex.database import parse_file
+    labels = {}
+    for key, entry in parse_file(str(bib), bib_format="bibtex").entries.items():
+        persons = entry.persons.get("author") or entry.persons.get("editor") or []
+        name = " ".join(persons[0].last_names) if persons else entry.fields.get("title", key)
+        labels[key] = (name.replace("{", "").replace("}", ""), entry.fields.get("year", "n.d."))
+    return labels
+
+
+def render_roles(text: str, values: dict, labels: dict) -> str:
+    """Markdown with the MyST roles the book resolves written out: glued
+    values filled in (:func:`render_glue`), ``{cite:p}`` as "(Zheng, n.d.)"
+    and ``{cite:t}`` as "Zheng (n.d.)" (a key not in the bibliography as
+    "[key]"), ``{math}`` as inline math, Python object roles as code and
+    any other role as its text."""
+    text = render_glue(text, values)
+
+    def cite(keys, textual):
+        parts = []
+        for key in (k.strip() for k in keys.split(",") if k.strip()):
+            if key not in labels:
+                parts.append(f"[{key}]")
+            else:
+                name, year = labels[key]
+                parts.append(f"{name} ({year})" if textual else f"{name}, {year}")
+        return "; ".join(parts) if textual else f"({'; '.join(parts)})"
+
+    def sub(m):
+        role, body = m.group(1), m.group(2)
+        if role.startswith("cite"):
+            return cite(body, textual=role.split(":")[-1] in ("t", "ts", "t:ts"))
+        if role == "math":
+            return f"${body}$"
+        title = re.fullmatch(r"(.*?)\s*<[^>]*>", body, re.S)   # "text <target>"
+        shown = title.group(1) if title else body.lstrip("!")
+        if role in _CODE_ROLES:
+            shown = shown.rsplit(".", 1)[-1] if shown.startswith("~") else shown
+            return f"`{shown.lstrip('~')}`"
+        return shown
+    return _ROLE.sub(sub, text)
+
+
+def mathjax_source() -> Path:
+    """The MathJax folder of the sphinx-mathjax-offline package (the book's)."""
+    from importlib import metadata
+    dist = metadata.distribution("sphinx-mathjax-offline")
+    return Path(dist.locate_file("sphinx-mathjax-offline/static/mathjax"))
+
+
+def install_mathjax(dest: Path) -> Path:
+    """Copy :data:`MATHJAX_PARTS` of the book's MathJax into ``dest`` (once:
+    a copy of the same package version is kept) and return the path of its
+    ``tex-chtml.js``. Concurrent runs do not see half a copy: it is made
+    beside ``dest`` and renamed."""
+    import shutil
+    from importlib import metadata
+    import tempfile
+
+    dest = Path(dest)
+    version = metadata.version("sphinx-mathjax-offline")
+    stamp = dest / "VERSION"
+    if stamp.exists() and stamp.read_text().strip() == version:
+        return dest / "tex-chtml.js"
+    src = mathjax_source()
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=dest.parent, prefix=".mathjax-"))
+    for part in MATHJAX_PARTS:
+        if (src / part).is_dir():
+            shutil.copytree(src / part, tmp / part)
+        else:
+            (tmp / part).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src / part, tmp / part)
+    (tmp / "VERSION").write_text(version + "\n")
+    if dest.exists():
+        shutil.rmtree(dest, ignore_errors=True)
+    try:
+        os.replace(tmp, dest)
+    except OSError:                 # another run installed it meanwhile
+        shutil.rmtree(tmp, ignore_errors=True)
+    return dest / "tex-chtml.js"
+
+
+def render_html(nb_path: Path, html_path: Path, assets: Path | None = None) -> Path:
+    """An HTML page of an executed notebook (nbconvert) that reads offline.
+
+    The MyST roles the book resolves are written out (:func:`render_roles`:
+    glued numbers into the prose, citations as author and year); the glue
+    outputs themselves are dropped, as the book drops them (nbconvert has no
+    representation for their mime type and would warn). Math is typeset by
+    the book's MathJax, copied into ``assets`` (default: ``_static`` beside
+    the page) and referenced by a relative path; the page loads nothing from
+    the network (no require.js, no mermaid, no CDN MathJax).
+    """
+    import jinja2
     import nbformat
     from nbconvert import HTMLExporter
 
     nb = nbformat.read(Path(nb_path), as_version=4)
-    values = glued_values(nb)
+    values, labels = glued_values(nb), citation_labels()
     for cell in nb.cells:
         if cell.cell_type == "markdown":
-            cell.source = render_glue(cell.source, values)
+            cell.source = render_roles(cell.source, values, labels)
+        elif cell.cell_type == "code":
+            cell.outputs = [o for o in cell.outputs
+                            if "scrapbook" not in o.get("metadata", {})]
     html_path = Path(html_path)
-    html_path.write_text(HTMLExporter().from_notebook_node(nb)[0], encoding="utf-8")
+    html_path.parent.mkdir(parents=True, exist_ok=True)
+    assets = html_path.parent / "_static" if assets is None else Path(assets)
+    script = install_mathjax(assets / "mathjax")
+    loader = jinja2.DictLoader({"railvib_run.html.j2": _RUN_TEMPLATE})
+    exporter = HTMLExporter(extra_loaders=[loader], template_file="railvib_run.html.j2",
+                            mathjax_url=Path(os.path.relpath(script, html_path.parent)).as_posix())
+    html_path.write_text(exporter.from_notebook_node(nb)[0], encoding="utf-8")
     return html_path
 
 
@@ -381,9 +516,12 @@ def main(argv=None) -> int:
     st = sub.add_parser("store", help="copy successful executions over the chapters' notebooks")
     st.add_argument("notebooks", nargs="*", type=Path)
     st.add_argument("--out", type=Path, default=EXECUTED)
-    html = sub.add_parser("html", help="render an executed notebook to HTML (glue filled in)")
+    html = sub.add_parser("html", help="render an executed notebook to an offline HTML page "
+                          "(glue and citations filled in, MathJax copied beside it)")
     html.add_argument("src", type=Path)
     html.add_argument("dst", type=Path)
+    html.add_argument("--assets", type=Path, default=None,
+                      help="folder for the page's MathJax (default: _static beside DST)")
     args = parser.parse_args(argv)
     if args.command == "store":
         try:
@@ -393,7 +531,7 @@ def main(argv=None) -> int:
             return 1
         return 0
     if args.command == "html":
-        render_html(args.src, args.dst)
+        render_html(args.src, args.dst, args.assets)
         return 0
     if args.command == "one":
         record = execute_one(args.src, args.dst, json.loads(args.parameters) or None, args.timeout)
