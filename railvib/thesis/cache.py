@@ -7,6 +7,11 @@ on the package's source. They are stored as JSON, keyed by a SHA-256 of every
 them, and so does another Python or numerical library version or BLAS thread
 setting. The directory is ``$RAILVIB_CACHE`` if set, else ``~/.cache/railvib``;
 ``RAILVIB_CACHE=off`` disables the cache (everything is recomputed).
+
+Each key has its own file, ``<name>-<key>.json``, and the :data:`KEEP` most
+recently used keys of each name are kept: ``dev.py`` sets the BLAS thread
+variables and a direct ``python -m railvib`` may not, so two keys of the
+same sources are in use at once, and neither must evict the other.
 """
 
 from __future__ import annotations
@@ -18,9 +23,14 @@ import tempfile
 from functools import lru_cache
 from pathlib import Path
 
-__all__ = ["directory", "source_key", "load", "store"]
+__all__ = ["KEEP", "directory", "source_key", "load", "store"]
 
 _PACKAGE = Path(__file__).resolve().parents[1]
+
+#: Keys kept per name, the most recently stored or read first (a few thread
+#: settings and the last checkouts' sources).
+KEEP = 4
+_KEY_CHARS = 16     # of the key's hex digest in a file name (the file holds all of it)
 
 
 def directory() -> Path | None:
@@ -61,7 +71,7 @@ def source_key() -> str:
 
 def _path(name: str) -> Path | None:
     d = directory()
-    return None if d is None else d / f"{name}-{source_key()[:16]}.json"
+    return None if d is None else d / f"{name}-{source_key()[:_KEY_CHARS]}.json"
 
 
 def load(name: str):
@@ -75,6 +85,10 @@ def load(name: str):
         return None
     if not isinstance(stored, dict) or stored.get("key") != source_key():
         return None
+    try:
+        os.utime(path)              # recently used: the last to be pruned
+    except OSError:
+        pass
     return stored.get("value")
 
 
@@ -91,8 +105,18 @@ def store(name: str, value) -> None:
         with os.fdopen(fd, "w") as fh:
             fh.write(text)
         os.replace(tmp, path)       # atomic: concurrent processes never read half a file
-        for old in path.parent.glob(f"{name}-*.json"):
-            if old != path:         # results of older sources are never read again
-                old.unlink(missing_ok=True)
+        _prune(path.parent, name)
     except (OSError, ValueError, TypeError):
         return
+
+
+def _prune(folder: Path, name: str) -> None:
+    """Remove all but the :data:`KEEP` most recently used files of ``name``."""
+    def used(p):
+        try:
+            return p.stat().st_mtime_ns
+        except OSError:         # removed by a concurrent process
+            return -1
+    files = sorted(folder.glob(f"{name}-{'?' * _KEY_CHARS}.json"), key=used, reverse=True)
+    for old in files[KEEP:]:
+        old.unlink(missing_ok=True)
