@@ -4,7 +4,8 @@ one reruns a chapter with your own parameters.
 
     python3 dev.py book    # create .venv from requirements-lock.txt, execute
                            # the chapters and build _build/html/index.html
-    python3 dev.py test    # same environment, then the whole test suite
+    python3 dev.py test    # same environment, then the whole test suite and nbval
+                           # on every chapter notebook
     python3 dev.py run CHAPTER [-p NAME VALUE | -p NAME=VALUE]...
                            # execute one chapter (number, e.g. 6, or notebook
                            # name, e.g. ch6_active_suspension) with the given
@@ -198,14 +199,32 @@ def book(args: list) -> None:
         sys.exit(1)
 
 
+#: Seconds a cell may take under nbval: a hang guard, the longest notebook budget
+#: of tools/notebooks.py (the per-notebook budgets are checked by
+#: tests/test_notebooks.py on the book's executions).
+NBVAL_CELL_TIMEOUT = 600
+
+
 def test(args: list) -> None:
-    """pytest on two workers (pytest-xdist; ``-n`` in ARGS overrides). The
-    notebook tests execute every chapter, or reuse an execution of the same
-    inputs that already succeeded in this checkout (``dev.py book``'s)."""
+    """pytest on two workers (pytest-xdist; ``-n`` in ARGS overrides): the
+    tests, and nbval on every chapter notebook in the same run.
+
+    The notebook tests execute every chapter, or reuse an execution of the
+    same inputs that already succeeded in this checkout (``dev.py book``'s);
+    nbval executes each notebook again and compares its cells tagged
+    ``nbval-check-output`` with the outputs stored in git, all cells of a
+    notebook on one worker (``--dist loadgroup``; tests/conftest.py makes
+    each notebook a group). ARGS naming tests or files (``tests/test_x.py``)
+    run only those; options alone (``-m "not slow"``) apply to the whole run.
+    """
     py = ensure_env()
     extra = args[1:] if args[:1] == ["--"] else args
     if not any(a == "-n" or a.startswith(("-n", "--numprocesses")) for a in extra):
         extra = ["-n", "2", *extra]
+    if not any(Path(ROOT, a.split("::")[0]).exists() for a in extra if not a.startswith("-")):
+        notebooks = sorted(str(p.relative_to(ROOT)) for p in CHAPTERS.glob("*.ipynb"))
+        extra = [*extra, "--nbval-lax", "--dist", "loadgroup",
+                 f"--nbval-cell-timeout={NBVAL_CELL_TIMEOUT}", "tests", *notebooks]
     try:
         run(py, "-m", "pytest", *extra, cwd=ROOT)
     except subprocess.CalledProcessError as exc:

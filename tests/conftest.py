@@ -36,12 +36,29 @@ def pytest_configure(config):
         "markers", "notebook: executes a chapter notebook (deselect with -m 'not notebook')")
 
 
+def _nbval(item) -> bool:
+    """A cell of a notebook collected by nbval (``--nbval-lax``)."""
+    return item.path.suffix == ".ipynb"
+
+
 def pytest_collection_modifyitems(config, items):
     """Notebook executions first, longest first: with ``-n 2`` they start at
-    once and the unit tests fill the workers around them."""
-    nb = [i for i in items if i.get_closest_marker("notebook")]
+    once and the unit tests fill the workers around them.
+
+    nbval's cells of one notebook share a kernel and run in order, so each
+    notebook is one xdist group (``--dist loadgroup`` sends a group to one
+    worker); they are marked ``notebook`` too, and their notebooks are
+    ordered by the executor's budgets, longest first (``tools/notebooks.py``).
+    """
+    budget = load_tool("notebooks").budget
+    for item in items:
+        if _nbval(item):
+            item.add_marker(pytest.mark.notebook)
+            item.add_marker(pytest.mark.xdist_group(item.path.name))
+    nb = [i for i in items if i.get_closest_marker("notebook") and not _nbval(i)]
+    cells = sorted((i for i in items if _nbval(i)), key=lambda i: (-budget(i.path), i.path.name))
     rest = [i for i in items if not i.get_closest_marker("notebook")]
-    items[:] = nb + rest
+    items[:] = nb + cells + rest
 
 
 @pytest.fixture(scope="session")

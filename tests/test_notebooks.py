@@ -1,13 +1,25 @@
-"""Every notebook of the book executes from scratch, within its budget, and
-its checked cells print what is stored in git.
+"""Every notebook of the book executes from scratch with the book's executor,
+within its budget, and shows no error.
 
-The notebooks are executed by ``tools/notebooks.py`` (the executor the book
-build uses; one test per notebook, so ``pytest -n 2`` runs two at a time).
-An execution of the same inputs that already succeeded in this checkout
-(``_build/executed``, e.g. by ``dev.py book`` in the same CI run) is reused;
-a fresh clone executes everything. Cells tagged ``nbval-check-output`` are
-compared with their stored outputs by nbval's rule (text, not images).
+What this adds to nbval (``python3 dev.py test`` also runs ``pytest
+--nbval-lax`` on every notebook, which executes each notebook again and
+compares the cells tagged ``nbval-check-output`` with the outputs stored in
+git; that comparison is nbval's alone):
+
+* the execution is the book's (``tools/notebooks.py``: one kernel per
+  notebook in its own process, ``skip-execution`` cells skipped), and one
+  that already succeeded for the same inputs in this checkout
+  (``_build/executed``, e.g. by ``dev.py book`` in the same CI run) is
+  reused;
+* each notebook's time budget (``BUDGET_S``), from kernel start to its last
+  cell;
+* a failure names the cell and the executed copy to open, and an error
+  output saved anywhere in the notebook fails it.
+
+One test per notebook, so ``pytest -n 2`` runs two at a time.
 """
+
+from pathlib import Path
 
 import pytest
 
@@ -27,8 +39,6 @@ def test_notebook(nb_path):
     assert record["seconds"] <= nbtools.budget(nb_path), (
         f"{nb_path.name} took {record['seconds']:.0f} s, budget {nbtools.budget(nb_path):.0f} s")
     assert not nbtools.error_outputs(executed)
-    differences = nbtools.checked_differences(nb_path, executed)
-    assert not differences, "checked outputs differ from the stored ones:\n" + "\n".join(differences)
 
 
 def _notebook_with_failing_cell(path):
@@ -111,5 +121,22 @@ def test_parameters_are_injected_after_the_parameters_cell(tmp_path):
     cells = nbformat.read(tmp_path / "out.ipynb", as_version=4).cells
     assert cells[1].metadata["tags"] == ["injected-parameters"]
     assert "".join(cells[2].outputs[0]["text"]) == "250.0 3\n"
-    # the injected cell is not compared with the stored notebook
-    assert nbtools.checked_differences(src, tmp_path / "out.ipynb") == []
+
+
+def test_dev_test_runs_nbval_on_every_notebook(dev, monkeypatch):
+    """``dev.py test`` runs the tests and nbval on every chapter notebook in one
+    pytest run, a notebook's cells kept on one worker (``--dist loadgroup``,
+    tests/conftest.py groups them); arguments naming tests run only those."""
+    calls = []
+    monkeypatch.setattr(dev, "ensure_env", lambda: Path("python"))
+    monkeypatch.setattr(dev, "run", lambda *cmd, **kw: calls.append([str(c) for c in cmd]))
+    dev.test([])
+    cmd = calls[-1]
+    assert "--nbval-lax" in cmd and cmd[cmd.index("--dist") + 1] == "loadgroup"
+    assert cmd[cmd.index("-n") + 1] == "2" and "tests" in cmd
+    assert {Path(a).name for a in cmd if a.endswith(".ipynb")} == \
+        {p.name for p in nbtools.notebooks()}
+    dev.test(["--", "-q", "tests/test_params.py"])
+    assert "--nbval-lax" not in calls[-1] and "tests/test_params.py" in calls[-1]
+    dev.test(["--", "-m", "not slow"])
+    assert "--nbval-lax" in calls[-1]

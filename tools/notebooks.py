@@ -24,9 +24,9 @@ end ``ipywidgets.interact`` can leave the executor waiting, nbclient issue
 312). Each notebook has a time budget (:data:`BUDGET_S`); a cell still running
 when the budget is spent is stopped and the notebook fails with a timeout.
 
-:func:`checked_differences` compares the cells tagged ``nbval-check-output``
-with the outputs stored in git, by nbval's rule (``text/plain``, ``text/html``
-and stream text compared; images not).
+The cells tagged ``nbval-check-output`` are compared with the outputs
+stored in git by nbval itself (``python3 dev.py test`` runs ``pytest
+--nbval-lax`` on every notebook), not here.
 """
 
 from __future__ import annotations
@@ -63,7 +63,6 @@ DEFAULT_BUDGET_S = 300
 BUDGET_S = {"ch8_centralized": 600, "ch10_beyond": 420}
 
 SKIP_TAG = "skip-execution"
-CHECK_TAG = "nbval-check-output"
 
 
 def notebooks() -> list[Path]:
@@ -251,52 +250,6 @@ def execute_all(paths=None, out: Path = EXECUTED, jobs: int = 2, stream=sys.stdo
           f"{time.perf_counter() - t0:.0f} s" + (f"; failed: {', '.join(failed)}" if failed else ""),
           file=stream, flush=True)
     return results
-
-
-# ------------------------------------------------------- checked outputs
-
-_COMPARED = ("text/plain", "text/html")
-
-
-def _comparable(outputs) -> list:
-    """Outputs as comparable tuples; consecutive stream outputs of one name are
-    merged (how a cell's prints are split into messages depends on timing)."""
-    out = []
-    for o in outputs:
-        kind = o.get("output_type")
-        if kind == "stream":
-            text = "".join(o.get("text", ""))
-            if out and out[-1][0] == "stream" and out[-1][1] == o.get("name"):
-                out[-1] = ("stream", o.get("name"), out[-1][2] + text)
-            else:
-                out.append(("stream", o.get("name"), text))
-        elif kind in ("execute_result", "display_data"):
-            data = o.get("data", {})
-            for mime in _COMPARED:
-                if mime in data:
-                    out.append((mime, "".join(data[mime])))
-        elif kind == "error":
-            out.append(("error", o.get("ename"), o.get("evalue")))
-    return out
-
-
-def checked_differences(stored: Path, executed: Path) -> list[str]:
-    """Cells tagged ``nbval-check-output`` whose fresh outputs differ from the
-    stored ones: ``["cell 12: ...", ...]`` (empty when all agree). Matches
-    cells by position; a notebook whose cell list changed is reported."""
-    a = json.loads(Path(stored).read_text(encoding="utf-8"))["cells"]
-    b = json.loads(Path(executed).read_text(encoding="utf-8"))["cells"]
-    b = [c for c in b if "injected-parameters" not in c.get("metadata", {}).get("tags", [])]
-    if [c["cell_type"] for c in a] != [c["cell_type"] for c in b]:
-        return ["the executed notebook's cells do not match the stored ones"]
-    diffs = []
-    for i, (ca, cb) in enumerate(zip(a, b)):
-        if ca["cell_type"] != "code" or CHECK_TAG not in ca.get("metadata", {}).get("tags", []):
-            continue
-        want, got = _comparable(ca.get("outputs", [])), _comparable(cb.get("outputs", []))
-        if want != got:
-            diffs.append(f"cell {i}: stored {str(want)[:400]!r}\n         fresh  {str(got)[:400]!r}")
-    return diffs
 
 
 # ------------------------------------------------------------ HTML of a run
