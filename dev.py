@@ -4,8 +4,9 @@ one reruns a chapter with your own parameters.
 
     python3 dev.py book    # create .venv from requirements-lock.txt, execute
                            # the chapters and build _build/html/index.html
-    python3 dev.py test    # same environment, then the whole test suite
-    python3 dev.py run CHAPTER [-p NAME VALUE]...
+    python3 dev.py test    # same environment, then the whole test suite and nbval
+                           # on every chapter notebook
+    python3 dev.py run CHAPTER [-p NAME VALUE | -p NAME=VALUE]...
                            # execute one chapter (number, e.g. 6, or notebook
                            # name, e.g. ch6_active_suspension) with the given
                            # values in its parameters cell; writes the executed
@@ -198,14 +199,32 @@ def book(args: list) -> None:
         sys.exit(1)
 
 
+#: Seconds a cell may take under nbval: a hang guard, the longest notebook budget
+#: of tools/notebooks.py (the per-notebook budgets are checked by
+#: tests/test_notebooks.py on the book's executions).
+NBVAL_CELL_TIMEOUT = 600
+
+
 def test(args: list) -> None:
-    """pytest on two workers (pytest-xdist; ``-n`` in ARGS overrides). The
-    notebook tests execute every chapter, or reuse an execution of the same
-    inputs that already succeeded in this checkout (``dev.py book``'s)."""
+    """pytest on two workers (pytest-xdist; ``-n`` in ARGS overrides): the
+    tests, and nbval on every chapter notebook in the same run.
+
+    The notebook tests execute every chapter, or reuse an execution of the
+    same inputs that already succeeded in this checkout (``dev.py book``'s);
+    nbval executes each notebook again and compares its cells tagged
+    ``nbval-check-output`` with the outputs stored in git, all cells of a
+    notebook on one worker (``--dist loadgroup``; tests/conftest.py makes
+    each notebook a group). ARGS naming tests or files (``tests/test_x.py``)
+    run only those; options alone (``-m "not slow"``) apply to the whole run.
+    """
     py = ensure_env()
     extra = args[1:] if args[:1] == ["--"] else args
     if not any(a == "-n" or a.startswith(("-n", "--numprocesses")) for a in extra):
         extra = ["-n", "2", *extra]
+    if not any(Path(ROOT, a.split("::")[0]).exists() for a in extra if not a.startswith("-")):
+        notebooks = sorted(str(p.relative_to(ROOT)) for p in CHAPTERS.glob("*.ipynb"))
+        extra = [*extra, "--nbval-lax", "--dist", "loadgroup",
+                 f"--nbval-cell-timeout={NBVAL_CELL_TIMEOUT}", "tests", *notebooks]
     try:
         run(py, "-m", "pytest", *extra, cwd=ROOT)
     except subprocess.CalledProcessError as exc:
@@ -243,8 +262,12 @@ def chapter_notebook(chapter: str) -> Path:
     for nb in available:
         if (m and re.fullmatch(rf"ch{int(m.group(1))}_.*", nb.stem)) or nb.stem == name:
             return nb
-    numbers = [nb.stem for nb in available]
-    raise UsageError(f"no chapter {chapter!r}; choose a number or one of: {', '.join(numbers)}")
+    numbered = sorted((int(m.group(1)), nb.stem) for nb in available
+                      if (m := re.fullmatch(r"ch(\d+)_.*", nb.stem)))
+    others = [nb.stem for nb in available if not re.fullmatch(r"ch\d+_.*", nb.stem)]
+    raise UsageError(f"no chapter {chapter!r}; the chapters are "
+                     + ", ".join(f"{n} ({stem})" for n, stem in numbered)
+                     + (f"; other pages by name: {', '.join(others)}" if others else ""))
 
 
 def notebook_parameters(nb_path: Path) -> dict:
@@ -332,6 +355,38 @@ def coerce(name: str, text: str, default):
     raise UsageError(f"parameter {name}: {text!r} is not {expected} like its default {default!r}")
 
 
+def parameter_pairs(args: list) -> tuple[list, list]:
+    """``(pairs, rest)``: the ``-p NAME VALUE`` and ``-p NAME=VALUE`` of
+    ``args`` as ``(name, text)`` pairs, and the other arguments.
+
+    Read before argparse, which would take a VALUE such as ``-1e-7`` for an
+    option; a VALUE is taken as given, whatever it starts with.
+    """
+    pairs, rest, i = [], [], 0
+    while i < len(args):
+        arg = args[i]
+        if arg in ("-p", "--parameter") or arg.startswith("--parameter="):
+            given = [arg.split("=", 1)[1]] if arg.startswith("--parameter=") else []
+            words = given + args[i + 1:i + 3 - len(given)]
+            if words and "=" in words[0]:
+                name, text = words[0].split("=", 1)
+                i += 1 + (not given)
+            elif len(words) == 2 and not given:
+                name, text = words
+                i += 3
+            else:
+                raise UsageError(f"{arg} needs NAME VALUE or NAME=VALUE")
+            if text.startswith("--"):
+                raise UsageError(f"{arg} {name}: needs a VALUE before the option {text}")
+            if not name.isidentifier():
+                raise UsageError(f"{arg} {name}: not a parameter name")
+            pairs.append((name, text))
+        else:
+            rest.append(arg)
+            i += 1
+    return pairs, rest
+
+
 def check_parameters(nb_path: Path, pairs) -> dict:
     """{name: value} for the -p pairs, checked against the parameters cell."""
     defaults = notebook_parameters(nb_path)
@@ -364,29 +419,64 @@ except (ValueError, KeyError) as exc:
 """
 
 
+#: A text/plain that is only an object's repr (a figure, a Markdown object, a
+#: matplotlib artist returned by a cell's last line): not a result to print.
+_REPR = re.compile(r"<[\w.]+(?: object)?(?: at 0x[0-9a-f]+| size [^>]*)?>|"
+                   r"(?:Text|Line2D|Legend)\(.*\)|\[<matplotlib\..*\]", re.S)
+_TABLE_NAME = re.compile(r"""["']((?:Table|Fig\.?|Figs\.?) \d+\.\d+[^"']*)["']""")
+
+
 def _text(cell) -> list:
+    """The text a cell shows: its printed lines, the source of the Markdown
+    it displays, its results' text; a figure as "[figure]", a bare repr
+    (``<Figure size ...>``, ``Text(...)``) not at all."""
     lines = []
     for out in cell.get("outputs", []):
+        data = out.get("data", {})
         if out.get("output_type") == "stream" and out.get("name") == "stdout":
             text = "".join(out["text"])
-        elif out.get("output_type") in ("execute_result", "display_data"):
-            text = "".join(out.get("data", {}).get("text/plain", ""))
-        else:
+        elif out.get("output_type") not in ("execute_result", "display_data"):
             continue
+        elif "text/markdown" in data:
+            text = "".join(data["text/markdown"])
+        elif any(mime.startswith("image/") for mime in data):
+            text = "[figure]"
+        else:
+            text = "".join(data.get("text/plain", ""))
+            if _REPR.fullmatch(text.strip()):
+                continue
         lines += text.rstrip("\n").splitlines()
     return lines
+
+
+def _heading(cell) -> str | None:
+    """The last Markdown heading of a cell, without its #s."""
+    found = [line.lstrip("#").strip() for line in "".join(cell["source"]).splitlines()
+             if re.match(r"#{1,6} ", line)]
+    return found[-1] if found else None
 
 
 def summary(nb_path: Path, max_lines: int = 60) -> list:
     """The chapter's headline numbers: the text of the cell tagged ``your-run``
     (your values beside the thesis's conditions), then the outputs of the cells
     tagged nbval-check-output (the checked comparisons with the thesis); the
-    last cell's text output if neither exists."""
+    last cell's text output if neither exists.
+
+    Each checked block is named above it: by the table it prints (a string
+    such as "Table 8.1" in the cell's code, as ``print_table("Table 8.1")``),
+    else by the section heading it sits under; a name is said once for
+    consecutive blocks."""
     nb = json.loads(Path(nb_path).read_text(encoding="utf-8"))
-    code = [c for c in nb["cells"] if c["cell_type"] == "code"]
     tags = lambda c: c.get("metadata", {}).get("tags", [])
-    yours = [c for c in code if "your-run" in tags(c)]
-    checked = [c for c in code if "nbval-check-output" in tags(c)]
+    named, heading = [], None
+    for cell in nb["cells"]:
+        if cell["cell_type"] == "markdown":
+            heading = _heading(cell) or heading
+        elif cell["cell_type"] == "code":
+            table = _TABLE_NAME.search("".join(cell["source"]))
+            named.append((cell, table.group(1) if table else heading))
+    yours = [c for c, _ in named if "your-run" in tags(c)]
+    checked = [(c, name) for c, name in named if "nbval-check-output" in tags(c)]
     lines = []
     if yours:
         lines.append("your run (beside the thesis's conditions):")
@@ -394,10 +484,15 @@ def summary(nb_path: Path, max_lines: int = 60) -> list:
             lines += ["  " + line for line in _text(cell)]
     if checked:
         lines.append("checked against the thesis (always at the thesis's conditions):")
-        for cell in checked:
-            lines += ["  " + line for line in _text(cell)]
+        said = None
+        for cell, name in checked:
+            text = _text(cell)
+            if text and name and name != said:
+                lines.append(f"  {name}:")
+                said = name
+            lines += ["    " + line for line in text]
     if not lines:
-        for cell in [c for c in code if c.get("outputs")][-1:]:
+        for cell in [c for c, _ in named if c.get("outputs")][-1:]:
             lines += _text(cell)
     if len(lines) > max_lines:
         lines = lines[:max_lines] + [f"... ({len(lines) - max_lines} more lines in the notebook)"]
@@ -419,7 +514,8 @@ def check_values(py: Path, params: dict) -> None:
 
 def execute(py, nb_path: Path, params: dict, out_dir: Path, timeout: float | None) -> dict:
     """Execute ``nb_path`` with ``params`` (tools/notebooks.py, the book's
-    executor) and render it to HTML; return the record with the paths."""
+    executor) and render it to an HTML page that reads offline (its MathJax
+    in ``_static/`` of the base folder); return the record with the paths."""
     executed = out_dir / nb_path.name
     cmd = [str(py), str(ROOT / "tools" / "notebooks.py"), "one", str(nb_path), str(executed),
            "--parameters", json.dumps(params)]
@@ -431,8 +527,9 @@ def execute(py, nb_path: Path, params: dict, out_dir: Path, timeout: float | Non
         raise RuntimeError(f"executing {nb_path.name} failed (exit {proc.returncode})")
     record = json.loads(proc.stdout.strip().splitlines()[-1])
     html = out_dir / (nb_path.stem + ".html")
+    # One copy of the page's MathJax for every run under the same base folder.
     subprocess.run([str(py), str(ROOT / "tools" / "notebooks.py"), "html", str(executed),
-                    str(html)], check=True)
+                    str(html), "--assets", str(out_dir.parent / "_static")], check=True)
     return dict(record, notebook=str(executed), html=str(html))
 
 
@@ -442,8 +539,8 @@ def rerun(args: list) -> None:
         description="Execute one chapter with your own parameters (papermill) and write the "
                     "executed notebook and an HTML page under _build/runs/.")
     parser.add_argument("chapter", help="chapter number (6) or notebook name (ch6_active_suspension)")
-    parser.add_argument("-p", "--parameter", nargs=2, action="append", default=[],
-                        metavar=("NAME", "VALUE"),
+    # -p is read by parameter_pairs (a VALUE may start with '-'); declared for --help.
+    parser.add_argument("-p", "--parameter", metavar="NAME VALUE | NAME=VALUE",
                         help="set a parameter of the chapter's parameters cell; VALUE is a "
                              "Python literal of the default's type (repeatable)")
     parser.add_argument("--list", action="store_true", help="list the parameters and stop")
@@ -451,6 +548,10 @@ def rerun(args: list) -> None:
     parser.add_argument("--timeout", type=float, default=None,
                         help="seconds a cell may run (default: the chapter's budget in "
                              "tools/notebooks.py)")
+    try:
+        pairs, args = parameter_pairs(args)
+    except UsageError as exc:
+        parser.error(str(exc))
     opts = parser.parse_args(args)
     try:
         nb_path = chapter_notebook(opts.chapter)
@@ -458,7 +559,7 @@ def rerun(args: list) -> None:
             for name, default in notebook_parameters(nb_path).items():
                 print(f"{name} = {shown_value(default)}")
             return
-        params = check_parameters(nb_path, opts.parameter)
+        params = check_parameters(nb_path, pairs)
         py = ensure_env()
         check_values(py, params)
     except UsageError as exc:

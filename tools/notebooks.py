@@ -5,6 +5,7 @@ Runs inside the project's environment (``.venv/bin/python tools/notebooks.py``):
     python tools/notebooks.py execute [--jobs 2] [--out _build/executed] [NOTEBOOK ...]
     python tools/notebooks.py one SRC DST [--parameters JSON] [--timeout S]
     python tools/notebooks.py store [NOTEBOOK ...]   # executed outputs -> chapters/ (for git)
+    python tools/notebooks.py html SRC DST [--assets DIR]   # an offline HTML page of SRC
 
 ``execute`` runs every chapter (or the ones named) from scratch, ``--jobs``
 at a time, each in its own kernel and its own process, and writes the
@@ -23,9 +24,9 @@ end ``ipywidgets.interact`` can leave the executor waiting, nbclient issue
 312). Each notebook has a time budget (:data:`BUDGET_S`); a cell still running
 when the budget is spent is stopped and the notebook fails with a timeout.
 
-:func:`checked_differences` compares the cells tagged ``nbval-check-output``
-with the outputs stored in git, by nbval's rule (``text/plain``, ``text/html``
-and stream text compared; images not).
+The cells tagged ``nbval-check-output`` are compared with the outputs
+stored in git by nbval itself (``python3 dev.py test`` runs ``pytest
+--nbval-lax`` on every notebook), not here.
 """
 
 from __future__ import annotations
@@ -62,7 +63,6 @@ DEFAULT_BUDGET_S = 300
 BUDGET_S = {"ch8_centralized": 600, "ch10_beyond": 420}
 
 SKIP_TAG = "skip-execution"
-CHECK_TAG = "nbval-check-output"
 
 
 def notebooks() -> list[Path]:
@@ -252,55 +252,39 @@ def execute_all(paths=None, out: Path = EXECUTED, jobs: int = 2, stream=sys.stdo
     return results
 
 
-# ------------------------------------------------------- checked outputs
-
-_COMPARED = ("text/plain", "text/html")
-
-
-def _comparable(outputs) -> list:
-    """Outputs as comparable tuples; consecutive stream outputs of one name are
-    merged (how a cell's prints are split into messages depends on timing)."""
-    out = []
-    for o in outputs:
-        kind = o.get("output_type")
-        if kind == "stream":
-            text = "".join(o.get("text", ""))
-            if out and out[-1][0] == "stream" and out[-1][1] == o.get("name"):
-                out[-1] = ("stream", o.get("name"), out[-1][2] + text)
-            else:
-                out.append(("stream", o.get("name"), text))
-        elif kind in ("execute_result", "display_data"):
-            data = o.get("data", {})
-            for mime in _COMPARED:
-                if mime in data:
-                    out.append((mime, "".join(data[mime])))
-        elif kind == "error":
-            out.append(("error", o.get("ename"), o.get("evalue")))
-    return out
-
-
-def checked_differences(stored: Path, executed: Path) -> list[str]:
-    """Cells tagged ``nbval-check-output`` whose fresh outputs differ from the
-    stored ones: ``["cell 12: ...", ...]`` (empty when all agree). Matches
-    cells by position; a notebook whose cell list changed is reported."""
-    a = json.loads(Path(stored).read_text(encoding="utf-8"))["cells"]
-    b = json.loads(Path(executed).read_text(encoding="utf-8"))["cells"]
-    b = [c for c in b if "injected-parameters" not in c.get("metadata", {}).get("tags", [])]
-    if [c["cell_type"] for c in a] != [c["cell_type"] for c in b]:
-        return ["the executed notebook's cells do not match the stored ones"]
-    diffs = []
-    for i, (ca, cb) in enumerate(zip(a, b)):
-        if ca["cell_type"] != "code" or CHECK_TAG not in ca.get("metadata", {}).get("tags", []):
-            continue
-        want, got = _comparable(ca.get("outputs", [])), _comparable(cb.get("outputs", []))
-        if want != got:
-            diffs.append(f"cell {i}: stored {str(want)[:400]!r}\n         fresh  {str(got)[:400]!r}")
-    return diffs
-
-
 # ------------------------------------------------------------ HTML of a run
 
 _GLUE_ROLE = re.compile(r"\{glue(?::text|:any)?\}`([^`:]+)(?::([^`]*))?`")
+#: Any other MyST role, ``{name}`body```: the book's Sphinx resolves these,
+#: nbconvert would show them raw.
+_ROLE = re.compile(r"\{([A-Za-z][\w.:+-]*)\}`([^`]*)`")
+#: Roles that name Python objects: shown as code, as the book does.
+_CODE_ROLES = {"func", "class", "mod", "meth", "attr", "data", "obj", "exc", "const",
+               "py:func", "py:class", "py:mod", "py:meth", "py:attr", "py:data", "py:obj"}
+BIBLIOGRAPHY = ROOT / "references.bib"
+
+#: What a run's page takes of the book's offline MathJax (the
+#: sphinx-mathjax-offline package): the TeX-to-HTML bundle, the TeX
+#: extensions it loads on demand, its fonts and its menu (the speech rules
+#: of ``sre/`` are left out).
+MATHJAX_PARTS = ("tex-chtml.js", "input/tex/extensions", "output/chtml/fonts", "ui", "a11y")
+
+# MathJax 3 set up as nbconvert sets up MathJax 2 (same delimiters,
+# environments outside $$, AMS numbering); the page loads nothing else.
+_RUN_TEMPLATE = r"""{%- extends 'lab/index.html.j2' -%}
+{%- block html_head_js_requirejs -%}{%- endblock html_head_js_requirejs -%}
+{%- block html_head_js_mathjax -%}
+<script>
+window.MathJax = {
+  tex: {inlineMath: [['$', '$'], ['\\(', '\\)']], displayMath: [['$$', '$$'], ['\\[', '\\]']],
+        processEscapes: true, processEnvironments: true, tags: 'ams'},
+  options: {ignoreHtmlClass: 'tex2jax_ignore', processHtmlClass: 'tex2jax_process'}
+};
+</script>
+<script defer src="{{ resources.mathjax_url }}"></script>
+{%- endblock html_head_js_mathjax -%}
+{%- block html_head_js_mermaidjs -%}{%- endblock html_head_js_mermaidjs -%}
+"""
 
 
 def glued_values(nb) -> dict:
@@ -333,19 +317,123 @@ def render_glue(text: str, values: dict) -> str:
     return _GLUE_ROLE.sub(sub, text)
 
 
-def render_html(nb_path: Path, html_path: Path) -> Path:
-    """An HTML page of an executed notebook (nbconvert), with the glued
-    numbers written into the prose as the book shows them."""
+def citation_labels(bib: Path = BIBLIOGRAPHY) -> dict:
+    """``{key: (author, year)}`` of a BibTeX file: the first author's (or
+    editor's) last name and the year, as the book labels its citations
+    (``_ext/railvib_book.py``: "Zheng, n.d.")."""
+    from pybtex.database import parse_file
+    labels = {}
+    for key, entry in parse_file(str(bib), bib_format="bibtex").entries.items():
+        persons = entry.persons.get("author") or entry.persons.get("editor") or []
+        name = " ".join(persons[0].last_names) if persons else entry.fields.get("title", key)
+        labels[key] = (name.replace("{", "").replace("}", ""), entry.fields.get("year", "n.d."))
+    return labels
+
+
+def render_roles(text: str, values: dict, labels: dict) -> str:
+    """Markdown with the MyST roles the book resolves written out: glued
+    values filled in (:func:`render_glue`), ``{cite:p}`` as "(Zheng, n.d.)"
+    and ``{cite:t}`` as "Zheng (n.d.)" (a key not in the bibliography as
+    "[key]"), ``{math}`` as inline math, Python object roles as code and
+    any other role as its text."""
+    text = render_glue(text, values)
+
+    def cite(keys, textual):
+        parts = []
+        for key in (k.strip() for k in keys.split(",") if k.strip()):
+            if key not in labels:
+                parts.append(f"[{key}]")
+            else:
+                name, year = labels[key]
+                parts.append(f"{name} ({year})" if textual else f"{name}, {year}")
+        return "; ".join(parts) if textual else f"({'; '.join(parts)})"
+
+    def sub(m):
+        role, body = m.group(1), m.group(2)
+        if role.startswith("cite"):
+            return cite(body, textual=role.split(":")[-1] in ("t", "ts", "t:ts"))
+        if role == "math":
+            return f"${body}$"
+        title = re.fullmatch(r"(.*?)\s*<[^>]*>", body, re.S)   # "text <target>"
+        shown = title.group(1) if title else body.lstrip("!")
+        if role in _CODE_ROLES:
+            shown = shown.rsplit(".", 1)[-1] if shown.startswith("~") else shown
+            return f"`{shown.lstrip('~')}`"
+        return shown
+    return _ROLE.sub(sub, text)
+
+
+def mathjax_source() -> Path:
+    """The MathJax folder of the sphinx-mathjax-offline package (the book's)."""
+    from importlib import metadata
+    dist = metadata.distribution("sphinx-mathjax-offline")
+    return Path(dist.locate_file("sphinx-mathjax-offline/static/mathjax"))
+
+
+def install_mathjax(dest: Path) -> Path:
+    """Copy :data:`MATHJAX_PARTS` of the book's MathJax into ``dest`` (once:
+    a copy of the same package version is kept) and return the path of its
+    ``tex-chtml.js``. Concurrent runs do not see half a copy: it is made
+    beside ``dest`` and renamed."""
+    import shutil
+    from importlib import metadata
+    import tempfile
+
+    dest = Path(dest)
+    version = metadata.version("sphinx-mathjax-offline")
+    stamp = dest / "VERSION"
+    if stamp.exists() and stamp.read_text().strip() == version:
+        return dest / "tex-chtml.js"
+    src = mathjax_source()
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=dest.parent, prefix=".mathjax-"))
+    for part in MATHJAX_PARTS:
+        if (src / part).is_dir():
+            shutil.copytree(src / part, tmp / part)
+        else:
+            (tmp / part).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src / part, tmp / part)
+    (tmp / "VERSION").write_text(version + "\n")
+    if dest.exists():
+        shutil.rmtree(dest, ignore_errors=True)
+    try:
+        os.replace(tmp, dest)
+    except OSError:                 # another run installed it meanwhile
+        shutil.rmtree(tmp, ignore_errors=True)
+    return dest / "tex-chtml.js"
+
+
+def render_html(nb_path: Path, html_path: Path, assets: Path | None = None) -> Path:
+    """An HTML page of an executed notebook (nbconvert) that reads offline.
+
+    The MyST roles the book resolves are written out (:func:`render_roles`:
+    glued numbers into the prose, citations as author and year); the glue
+    outputs themselves are dropped, as the book drops them (nbconvert has no
+    representation for their mime type and would warn). Math is typeset by
+    the book's MathJax, copied into ``assets`` (default: ``_static`` beside
+    the page) and referenced by a relative path; the page loads nothing from
+    the network (no require.js, no mermaid, no CDN MathJax).
+    """
+    import jinja2
     import nbformat
     from nbconvert import HTMLExporter
 
     nb = nbformat.read(Path(nb_path), as_version=4)
-    values = glued_values(nb)
+    values, labels = glued_values(nb), citation_labels()
     for cell in nb.cells:
         if cell.cell_type == "markdown":
-            cell.source = render_glue(cell.source, values)
+            cell.source = render_roles(cell.source, values, labels)
+        elif cell.cell_type == "code":
+            cell.outputs = [o for o in cell.outputs
+                            if "scrapbook" not in o.get("metadata", {})]
     html_path = Path(html_path)
-    html_path.write_text(HTMLExporter().from_notebook_node(nb)[0], encoding="utf-8")
+    html_path.parent.mkdir(parents=True, exist_ok=True)
+    assets = html_path.parent / "_static" if assets is None else Path(assets)
+    script = install_mathjax(assets / "mathjax")
+    loader = jinja2.DictLoader({"railvib_run.html.j2": _RUN_TEMPLATE})
+    exporter = HTMLExporter(extra_loaders=[loader], template_file="railvib_run.html.j2",
+                            mathjax_url=Path(os.path.relpath(script, html_path.parent)).as_posix())
+    html_path.write_text(exporter.from_notebook_node(nb)[0], encoding="utf-8")
     return html_path
 
 
@@ -381,9 +469,12 @@ def main(argv=None) -> int:
     st = sub.add_parser("store", help="copy successful executions over the chapters' notebooks")
     st.add_argument("notebooks", nargs="*", type=Path)
     st.add_argument("--out", type=Path, default=EXECUTED)
-    html = sub.add_parser("html", help="render an executed notebook to HTML (glue filled in)")
+    html = sub.add_parser("html", help="render an executed notebook to an offline HTML page "
+                          "(glue and citations filled in, MathJax copied beside it)")
     html.add_argument("src", type=Path)
     html.add_argument("dst", type=Path)
+    html.add_argument("--assets", type=Path, default=None,
+                      help="folder for the page's MathJax (default: _static beside DST)")
     args = parser.parse_args(argv)
     if args.command == "store":
         try:
@@ -393,7 +484,7 @@ def main(argv=None) -> int:
             return 1
         return 0
     if args.command == "html":
-        render_html(args.src, args.dst)
+        render_html(args.src, args.dst, args.assets)
         return 0
     if args.command == "one":
         record = execute_one(args.src, args.dst, json.loads(args.parameters) or None, args.timeout)
