@@ -75,11 +75,11 @@ _ACC = ("acc_",)
 _DEFL = ("defl_",)
 
 _H2_FORCES = (
-    "the H2 designs' suspension forces are 3.3-3.7 % above the print in all four rows of "
-    "Tables 8.1 and 8.2 (the print about 0.966 of the model) while their accelerations and "
-    "deflections agree; no design-side change tried moves the forces alone (the design "
-    "track intensity halved or doubled, the sensor noise x0.1 or x10, the force weights "
-    "+-10 %, the quadratic reading of the weights: each moves the accelerations first)")
+    "the H2 designs' suspension forces lie above the print in all four rows of Tables 8.1 "
+    "and 8.2 by a common factor while their accelerations and deflections agree; no change "
+    "tried moves the forces alone (railvib.thesis.leads.ch8.h2_force_trials: the design "
+    "track intensity, the sensor noise, the force weights, the spectra integrated over a "
+    "band only)")
 
 #: The causes of the misses, in the order they are tried (the first match wins).
 RULES: tuple[Rule, ...] = (
@@ -88,12 +88,13 @@ RULES: tuple[Rule, ...] = (
          "values that reproduce every RMS table (record E5); no printed value resolves it",
          rows=("Body Bounce",)),
     Rule("Table 7.2", "unexplained",
-         "configuration 2's single pair at the centre: its voltage is 10 % low and its centre "
-         "acceleration 3 % high at the damping of Table 7.1, with the calibrated lever arm "
-         "that reproduces configurations 3 and 4", rows=("2",)),
+         "configuration 2's single pair at the centre: its voltage is low and its centre "
+         "acceleration high at the damping of Table 7.1, with the calibrated lever arm that "
+         "reproduces configurations 3 and 4", rows=("2",)),
     Rule("Table 7.2", "unexplained",
          "configuration 1's voltages with chapter 7's sensor placement (E7.7) and the "
-         "calibrated lever arm; with chapter 5's collocated sensors they are 11 % high",
+         "calibrated lever arm lie just above the print (with chapter 5's collocated sensors "
+         "far above it: the errata page)",
          rows=("1",), outputs=_VOLTS),
     Rule("Table 7.3", "unprinted", "the K_1 weights of the runs with K_sky are not printed "
          "(the voltages follow the weight)", record="E7.9", outputs=_VOLTS),
@@ -103,20 +104,20 @@ RULES: tuple[Rule, ...] = (
     Rule("Table 7.5", "lead", "another configuration's K_1 tuning (record E7.6)",
          record="E7.6", rows=("2", "4")),
     Rule("Table 7.5", "unprinted", "the K_1 weights of the runs with K_rLQG are not printed: "
-         "the printed voltages of configuration 1 are twice the model's at Table 7.1's "
+         "configuration 1's printed voltages are far above the model's at Table 7.1's "
          "weights", record="E7.9", rows=("1",)),
     Rule("Table 7.7", "lead", "configuration 4's K_1 weight (record E7.6)", record="E7.6"),
     Rule("Table 8.1", "unexplained", _H2_FORCES, outputs=_FORCES),
     Rule("Table 8.2", "unexplained", _H2_FORCES, outputs=_FORCES),
     Rule("Table 8.1", "unexplained",
-         "the stack voltages of the constant-weight H2 design are 2.5 % above the print "
+         "the stack voltages of the constant-weight H2 design lie just above the print "
          "(the lever arm fitted to Table 7.2 sets their scale)", outputs=_VOLTS),
     Rule("Table 8.2", "lead", "the printed A1 holds the model's middle-stack voltage "
          "(record E8.8)", record="E8.8", outputs=("V_1",)),
     Rule("Table 8.2", "unexplained",
-         "the dynamic-weight H2 design's outer-stack voltages are 9-10 % above the printed "
-         "A2 and A3, whichever columns they are read in; the middle stack's agrees with "
-         "the printed A1 (record E8.8)", outputs=_VOLTS),
+         "the dynamic-weight H2 design's outer-stack voltages lie above the printed A2 and "
+         "A3, whichever columns they are read in; the middle stack's agrees with the "
+         "printed A1 (record E8.8)", outputs=_VOLTS),
     Rule("Table 8.3", "unprinted", "the LMI's level and solution point (record E8.6): the "
          "central controller at the calibrated level stands for it", record="E8.6"),
     Rule("Table 8.4", "unprinted", "the MPC's time record, disturbance bound and LMI point "

@@ -61,17 +61,17 @@ __all__ = ["PUBLISHED", "study", "compute", "rms", "design", "table_8_4", "your_
            "YOUR_RUN_ROWS", "mpc_gain", "mpc_record_psd"]
 
 def study(cal) -> tuple:
-    """``(piezo, configuration, hinf_excess)``: what chapter 8 takes from the
-    calibration: the piezo constants, configuration 3 and Table 8.3's levels.
-    Results are cached on these (not on the whole calibration), so a change
-    of the K_1 weights recomputes nothing here."""
-    return cal.piezo(), cal.configuration(3), tuple(cal.hinf_excess)
+    """``(piezo, configuration)``: what chapter 8 takes from the calibration
+    besides Table 8.3's levels (``cal.hinf_excess``): the piezo constants and
+    configuration 3. Results are cached on these (not on the whole
+    calibration), so a change of the K_1 weights recomputes nothing here."""
+    return cal.piezo(), cal.configuration(3)
 
 
 def design(p: VehicleParams, cal, table: str, with_piezo: bool):
     """The centralized design behind Table 8.1, 8.2 or 8.3 (a
     :class:`railvib.controllers.design.Design`)."""
-    return _design(p, *study(cal), table, bool(with_piezo))
+    return _design(p, *study(cal), tuple(cal.hinf_excess), table, bool(with_piezo))
 
 
 def _design(p, pz, cfg, levels, table, with_piezo):
@@ -89,7 +89,7 @@ def table_8_4(p: VehicleParams, cal, n_modes: int = 2, gamma2: float = mpc.GAMMA
     """Table 8.4 from the fixed gain (one LMI solve per row) by the exact
     delayed covariance: ``{"without piezo"|"with piezo": {name: RMS}}`` in
     %g, mm, kN, V."""
-    return _table_8_4(p, *study(cal)[:2], n_modes, gamma2)
+    return _table_8_4(p, *study(cal), n_modes, gamma2)
 
 
 @lru_cache(maxsize=None)
@@ -103,7 +103,7 @@ def _table_8_4(p, pz, cfg, n_modes, gamma2):
 
 def rms(p: VehicleParams, cal, table: str, with_piezo: bool) -> dict:
     """RMS (tables' units) of the loop behind one row of Tables 8.1-8.4."""
-    return _rms(p, *study(cal), table, bool(with_piezo))
+    return _rms(p, *study(cal), tuple(cal.hinf_excess), table, bool(with_piezo))
 
 
 @lru_cache(maxsize=None)
@@ -126,7 +126,7 @@ def compute(p: VehicleParams, quantity: tuple, cal) -> float:
 def _table_8_4_gain(p: VehicleParams, cal, with_piezo: bool, n_modes: int = 2,
                     gamma2: float = mpc.GAMMA2):
     """``(lmi, F)``: the fixed gain behind one row of Table 8.4 (as :func:`table_8_4`)."""
-    return _gain(p, *study(cal)[:2], bool(with_piezo), n_modes, gamma2)
+    return _gain(p, *study(cal), bool(with_piezo), n_modes, gamma2)
 
 
 @lru_cache(maxsize=None)

@@ -206,7 +206,7 @@ RECORDS: tuple[Record, ...] = (
     _R("E7.9", "unprinted", "the K_1 weights of the runs with K_2 (Tables 7.3, 7.5, 7.7) are "
        "not printed", "the weights fitted to Table 7.1's damping ratios for K_1 alone"),
     _R("E7.8", "property", "Table 7.3's deflections and suspension forces of G + K_1 + K_sky "
-       "are 5-6 % above those of G + K_sky (Tables 6.1 and 7.4), which K_1 cannot change",
+       "are printed above those of G + K_sky (Tables 6.1 and 7.4), which K_1 cannot change",
        "Table 7.3's deflections and forces (and their reprint in Table 7.4) shown, not counted",
        anchor="sections 7.3.1 and 7.4.2 state that K_1 only acts on the flexible modes; "
        "Tables 7.5-7.7 show it (K_1 moves the deflections and forces by at most one unit "

@@ -9,6 +9,10 @@ does); the chapter shows what each lead finds.
   of the optimal gamma) and a route (the central controller or the thesis's
   LMI route), :func:`hinf_route_design` its design and
   :func:`hinf_route_spread` how far the rows move between them.
+* Tables 8.1-8.2's suspension forces (above the print while the
+  accelerations and deflections agree): :func:`h2_force_trials` recomputes
+  Table 8.1's row without piezo under each change tried, none of which
+  moves the forces alone.
 * Table 8.4's misses (the "without piezo" row): record length as the
   explanation. The thesis's numbers may be RMS values of short time
   records, not stationary values; :func:`record_rms_distribution` gives the
@@ -27,7 +31,66 @@ from ..ch8 import mpc_gain, study, table_8_4
 from ..printed.ch8 import PUBLISHED
 
 __all__ = ["HINF_WEIGHT_SETS", "hinf_rms", "hinf_route_design", "hinf_route_spread",
-           "record_rms_distribution"]
+           "record_rms_distribution", "h2_force_trials", "H2_FORCE_TRIALS"]
+
+
+# ---------------------------------------------------------------------------
+# Tables 8.1-8.2: the H2 designs' suspension forces
+# ---------------------------------------------------------------------------
+
+#: The changes tried on Table 8.1's design without piezo, label -> keyword
+#: arguments of :func:`railvib.controllers.centralized.constant_weights` as
+#: factors on the printed values (``W``: design track intensity, ``V``:
+#: accelerometer noise, ``R_force``: the two force gains of (8.21)), or
+#: ``band`` (Hz): the RMS integrated from the spectra up to that frequency
+#: only, the book's design kept.
+H2_FORCE_TRIALS = {"as printed": {}, "W x 0.5": {"W": 0.5}, "W x 2": {"W": 2.0},
+                   "V x 0.1": {"V": 0.1}, "V x 10": {"V": 10.0},
+                   "force gains x 0.9": {"R_force": 0.9}, "force gains x 1.1": {"R_force": 1.1},
+                   "spectra up to 10 Hz": {"band": 10.0}, "spectra up to 20 Hz": {"band": 20.0}}
+
+
+def h2_force_trials(p: VehicleParams, cal, trials: dict | None = None):
+    """Table 8.1's row without piezo under each change of :data:`H2_FORCE_TRIALS`.
+
+    Returns a DataFrame, index the trial labels, columns the relative
+    deviation from the print (per cent) of the three accelerations and the
+    two suspension forces: a change that explains the forces' miss would
+    move the forces to the print and leave the accelerations there.
+    """
+    import pandas as pd
+
+    from ... import assess
+    from ..printed.ch8 import PUBLISHED as P8
+
+    trials = H2_FORCE_TRIALS if trials is None else trials
+    outs = ["acc_C", "acc_L", "acc_R", "u_L", "u_R"]
+    printed = {e.quantity.output: e.thesis for e in P8
+               if e.quantity.table == "8.1" and not e.quantity.with_piezo}
+    pz, cfg = study(cal)
+    W0 = centralized.design_track_intensity(p)
+    rows = {}
+    for label, t in trials.items():
+        kw = {}
+        if "W" in t:
+            kw["W"] = W0 * t["W"]
+        if "V" in t:
+            kw["V"] = centralized.ACCELEROMETER_NOISE_INTENSITY * t["V"]
+        if "R_force" in t:
+            R = list(centralized.R_GAINS)
+            R[0] *= t["R_force"]
+            R[1] *= t["R_force"]
+            kw["R"] = R
+        d = centralized.h2_design(p, centralized.constant_weights(p, **kw), False, pz, cfg)
+        if "band" in t:
+            cl = centralized.centralized_loop(d.vehicle, d.controller)
+            f = np.linspace(0.0, t["band"], 4001)[1:]
+            S = assess.psd(cl, p, f, outs)
+            r = assess.to_display({o: float(np.sqrt(np.trapezoid(S[o], f))) for o in outs})
+        else:
+            r = centralized.design_rms(p, d)
+        rows[label] = {o: 100 * (r[o] / printed[o] - 1) for o in outs}
+    return pd.DataFrame(rows).T
 
 
 # ---------------------------------------------------------------------------
