@@ -212,9 +212,10 @@ def test_chapter_8_round_off(p, ch8_designs, on):
     ncon = _ncon(d)
     base = c.design_rms(p, d)
     rng = np.random.default_rng(17)
+    margin = d.info["gamma"] / d.info["gamma_opt"]      # the calibrated level (E8.6)
     for copy in range(2):
         Pp = _perturbed(d.plant, rng)
-        K, gamma, gopt = c.hinf_synthesis(Pp, 3, ncon)
+        K, gamma, gopt = c.hinf_synthesis(Pp, 3, ncon, margin=margin)
         assert gopt == pytest.approx(d.gamma_opt, rel=1e-8)
         Kn = control.ss(K.A, K.B, K.C, K.D, inputs=ACC_OUTPUTS,
                         outputs=d.controller.output_labels, name=d.controller.name)
