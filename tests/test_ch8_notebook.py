@@ -5,7 +5,8 @@ Table 8.3: the LMI H-infinity controller at the level of the central one
 central controller (median deviation); it trades higher left and right
 accelerations (10-30 % above the central controller's) for slightly smaller
 deflections; the central controller's RMS moves by tens of per cent with the
-level. Your run: the parameters cell matches ``ch8.your_run``'s defaults.
+level. Your run: the parameters cell matches ``ch8.your_run``'s defaults, and
+Table 8.2's "your run" column follows the run's speed.
 """
 
 import json
@@ -67,3 +68,14 @@ def test_your_run_shape(p):
     assert list(df.index) == list(ch8.YOUR_RUN_ROWS)
     assert df.notna().all().all()
     assert df.loc["Hinf C_1", "V_1 (V)"] == 0.0 and df.loc["Hinf C_2", "V_1 (V)"] > 0
+
+
+def test_table_8_2_your_run_at_the_runs_conditions(p, cal):
+    """The "your run" column of Table 8.2 is designed and evaluated at the run's
+    speed: at the defaults it is the scorecard's row, at 250 km/h it is not."""
+    thesis = ch8.table_8_2_your_run()
+    assert thesis == pytest.approx(ch8.rms(p, cal, "8.2", True), rel=1e-12)
+    faster = ch8.table_8_2_your_run(speed_kmh=250.0)
+    assert set(faster) == set(thesis)
+    for out in ("acc_C", "defl_L", "u_L", "V_1"):      # a faster run is rougher everywhere
+        assert faster[out] > 1.02 * thesis[out]

@@ -20,7 +20,8 @@ kN, V).
   moves with the level and with the route, so the table pins down neither
   (the chapter measures how far; tests/test_ch8_notebook.py).
 * :func:`your_run`: the chapter's main numbers at the reader's knobs
-  (:mod:`railvib.thesis.rerun` contract), Riccati routes only.
+  (:mod:`railvib.thesis.rerun` contract), Riccati routes only;
+  :func:`table_8_2_your_run`: Table 8.2's "with piezo" row at them.
 * Table 8.4: the mixed H2/H-infinity MPC of section 8.5
   (:mod:`railvib.controllers.mpc`) with the printed tuning (gamma^2 = 1000,
   r_1 = 1e-8, r_2 = 1e-7, q_1 = 1/0.15^2, q_2 = 1/0.02^2, Ts = 1 ms),
@@ -49,6 +50,7 @@ defl_L, defl_R, u_L, u_R, V_1, V_2, V_3``.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import lru_cache
 
 import numpy as np
@@ -58,7 +60,7 @@ from ..params import VehicleParams, thesis_defaults
 from .printed.ch8 import PUBLISHED
 
 __all__ = ["PUBLISHED", "study", "compute", "rms", "design", "table_8_4", "your_run",
-           "YOUR_RUN_ROWS", "mpc_gain", "mpc_record_psd"]
+           "YOUR_RUN_ROWS", "table_8_2_your_run", "mpc_gain", "mpc_record_psd"]
 
 def study(cal) -> tuple:
     """``(piezo, configuration)``: what chapter 8 takes from the calibration: the piezo constants and
@@ -207,8 +209,6 @@ def your_run(*, speed_kmh: float = 198.0, track_roughness: float = _THESIS.track
 
 @lru_cache(maxsize=None)
 def _your_run(speed_kmh, track_roughness, k_u1, k_u2, hinf_margin, mpc_gamma2):
-    from dataclasses import replace
-
     import pandas as pd
 
     from .calibrations import thesis as thesis_calibration
@@ -221,8 +221,7 @@ def _your_run(speed_kmh, track_roughness, k_u1, k_u2, hinf_margin, mpc_gamma2):
             r = centralized.design_rms(p, centralized.h2_design(
                 p, centralized.constant_weights(p), on, pz, cfg))
         elif kind == "h2 dyn":
-            r = centralized.design_rms(p, centralized.h2_design(
-                p, centralized.dynamic_weights(p, k_u1=k_u1, k_u2=k_u2), on, pz, cfg))
+            r = _h2_dynamic_rms(p, pz, cfg, on, k_u1, k_u2)
         elif kind == "hinf":
             r = centralized.design_rms(p, centralized.hinf_design(
                 p, centralized.hinf_weights(p), on, pz, cfg, margin=hinf_margin))
@@ -232,3 +231,33 @@ def _your_run(speed_kmh, track_roughness, k_u1, k_u2, hinf_margin, mpc_gamma2):
             r = mpc.sampled_rms(sysd, F, p)
         rows[label] = {col: r.get(o, 0.0) for o, col in _YOUR_COLUMNS.items()}
     return pd.DataFrame(rows).T[list(_YOUR_COLUMNS.values())]
+
+
+def table_8_2_your_run(*, speed_kmh: float = 198.0,
+                       track_roughness: float = _THESIS.track_roughness,
+                       k_u1: float = centralized.H2_DYNAMIC_TEXT["k_u1"],
+                       k_u2: float = centralized.H2_DYNAMIC_TEXT["k_u2"]) -> dict:
+    """Table 8.2's "with piezo" row at the reader's knobs.
+
+    The H2 design with the dynamic input weights (8.26)-(8.27) at gains
+    ``k_u1``, ``k_u2``, made and evaluated on the vehicle at ``speed_kmh``
+    and ``track_roughness`` (the design's track intensity W moves with
+    them, as in :func:`your_run`), not at the thesis's conditions. At the
+    defaults it is the scorecard's row (``rms(p, cal, "8.2", True)``).
+
+    Returns
+    -------
+    dict of str to float
+        RMS of every output of the table (``acc_C`` ... ``V_3``) in its
+        display unit (%g, mm, kN, V).
+    """
+    from .calibrations import thesis as thesis_calibration
+    p = replace(_THESIS, speed=float(speed_kmh) / 3.6, track_roughness=float(track_roughness))
+    pz, cfg = study(thesis_calibration())
+    return dict(_h2_dynamic_rms(p, pz, cfg, True, float(k_u1), float(k_u2)))
+
+
+@lru_cache(maxsize=None)
+def _h2_dynamic_rms(p, pz, cfg, with_piezo, k_u1, k_u2):
+    return centralized.design_rms(p, centralized.h2_design(
+        p, centralized.dynamic_weights(p, k_u1=k_u1, k_u2=k_u2), with_piezo, pz, cfg))
