@@ -16,13 +16,56 @@ Examples
 
 from __future__ import annotations
 
+import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 
 from . import beam
 from .params import GRAVITY, VehicleParams
 
-__all__ = ["psd_comparison", "time_responses", "mode_shapes", "body_outline"]
+__all__ = ["psd_comparison", "time_responses", "mode_shapes", "body_outline", "curve_styles"]
+
+#: Line styles of :func:`curve_styles`; the dashed line is left for highlighted curves.
+LINE_STYLES = ("-", "-.", ":", (0, (6, 2, 1, 2, 1, 2)))
+
+
+def curve_styles(names, highlight=()) -> dict:
+    """A colour and a line style for each of many curves on one axes.
+
+    Colours follow matplotlib's ten-colour cycle (``tab10``) and line
+    styles the four of :data:`LINE_STYLES`, both by position, so that
+    neighbouring curves differ in both and no two of the first twenty share
+    the pair (ten colours alone repeat from the eleventh curve on).
+
+    Parameters
+    ----------
+    names : sequence of str
+        The curves, in drawing order.
+    highlight : collection of str, optional
+        Names drawn thick and dashed (a user's design beside the thesis's).
+
+    Returns
+    -------
+    dict of str to dict
+        ``{name: {"color", "ls", "lw"}}``, keyword arguments of
+        :meth:`matplotlib.axes.Axes.plot`.
+
+    Examples
+    --------
+    >>> s = curve_styles([f"d{k}" for k in range(12)], highlight={"d3"})
+    >>> s["d0"]["color"] == s["d10"]["color"], s["d0"]["ls"] == s["d10"]["ls"]
+    (True, False)
+    >>> s["d3"]["ls"], s["d3"]["lw"]
+    ('--', 2.5)
+    """
+    colours = matplotlib.colormaps["tab10"].colors
+    out = {}
+    for k, name in enumerate(names):
+        mine = name in highlight
+        out[name] = {"color": colours[k % len(colours)],
+                     "ls": "--" if mine else LINE_STYLES[k % len(LINE_STYLES)],
+                     "lw": 2.5 if mine else 1.3}
+    return out
 
 
 

@@ -718,17 +718,13 @@ def _figure(**kwargs):
 
 
 def _styles(bench: Benchmark) -> dict:
-    """``{name: plot keywords}``: a colour per design, the user's thick and dashed."""
-    import matplotlib
-    names = list(bench.results)
-    cmap = matplotlib.colormaps["tab20"]
-    out = {}
-    for k, name in enumerate(names):
-        user = name in bench.inputs.user
-        # the ten dark colours of tab20 first, then the ten light ones
-        out[name] = {"color": cmap((2 * k) % 20 + (k // 10) % 2), "lw": 2.4 if user else 1.1,
-                     "ls": "--" if user else "-", "label": name + (" (yours)" if user else "")}
-    return out
+    """``{name: plot keywords}``: a colour and line style per design
+    (:func:`railvib.plots.curve_styles`: twelve designs are more than ten
+    colours), the user's thick and dashed."""
+    from ..plots import curve_styles
+    user = bench.inputs.user
+    return {name: {**style, "label": name + (" (yours)" if name in user else "")}
+            for name, style in curve_styles(list(bench.results), highlight=user).items()}
 
 
 def _title(bench: Benchmark) -> str:
