@@ -211,7 +211,7 @@ def test_an_unstable_controller_is_a_row_marked_unstable(tmp_path, capsys):
     assert benchmark.main(args + ["--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     d = doc["designs"]["pump"]
-    assert d["stable"] is False and d["slowest_pole"] > 0
+    assert d["stable"] is False and d["max_pole_real_part"] > 0
     assert all(v is None for v in d["rms"].values())
     assert d["comfort"]["acc_C"]["N_MV_class"] is None
     assert not any(r["stable"] for r in d["speed_sweep"] + d["spillover"])

@@ -4,8 +4,9 @@ One call of :func:`assess` closes a design (:class:`~railvib.controllers.design.
 around the setup's vehicle and measures, from the exact stationary covariance
 of the loop under the random track (:func:`railvib.assess.rms`):
 
-* **stability** of the nominal loop and its slowest pole (largest real part,
-  1/s);
+* **stability** of the nominal loop and the largest real part of its poles
+  (1/s): the slowest pole of a stable loop, the most unstable one of an
+  unstable loop;
 * **RMS** of the accelerations ``acc_L, acc_C, acc_R`` (m/s^2), the
   suspension deflections ``defl_L, defl_R`` (m), the suspension forces
   ``u_L, u_R`` (N) and the piezo voltages ``V_1..`` (V); an input the design
@@ -154,8 +155,9 @@ class Assessment:
         The design's name.
     metrics : dict
         Every measure (module doc), SI units, NaN where a loop is unstable:
-        ``stable``, ``slowest_pole`` (1/s), ``controller_states``, ``reads``,
-        ``drives``, ``rms`` ({signal: RMS}), ``comfort`` ({position: {"rms",
+        ``stable``, ``max_pole_real_part`` (1/s: the loop's slowest pole when
+        stable, its most unstable pole otherwise), ``controller_states``,
+        ``reads``, ``drives``, ``rms`` ({signal: RMS}), ``comfort`` ({position: {"rms",
         "Wb" (m/s^2), "N_MV_z", "N_MV_class", "Wz", "Wz_class"}}),
         ``exceedance`` ({signal: share of time beyond its limit, 0-1}),
         ``speed_sweep`` and ``spillover`` (lists of {"speed" (m/s) or
@@ -228,7 +230,7 @@ def _nominal(setup: Setup, design: Design, frequencies) -> tuple[dict, np.ndarra
     p = setup.vehicle
     cl = loop(setup, design)
     poles = np.linalg.eigvals(np.asarray(cl.A, float))
-    out = {"stable": is_stable(cl), "slowest_pole": float(poles.real.max())}
+    out = {"stable": is_stable(cl), "max_pole_real_part": float(poles.real.max())}
     if not out["stable"]:
         return {**out, **_unmeasured(setup)}, None
     signals, limited = rms_signals(setup), limited_signals(setup)
@@ -307,7 +309,7 @@ def assess(setup: Setup, design: Design, *, draws: int, seed: int = 0,
         notes.append("nonlinear law: assessed through its linear gain")
         design = replace(design, law=None)
     frequencies = FREQUENCIES if frequencies is None else np.asarray(frequencies, float)
-    metrics = {"stable": None, "slowest_pole": None,
+    metrics = {"stable": None, "max_pole_real_part": None,
                "controller_states": sum(b.nstates for b in design.blocks),
                "reads": list(design.reads), "drives": list(design.drives)}
     psd = None
