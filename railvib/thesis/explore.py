@@ -13,6 +13,8 @@ Examples
 >>> view = explore.compute(speed_kmh=250.0)
 >>> list(view.table.index)
 ['passive', 'skyhook', 'LQG']
+>>> explore.display_table(view).columns[0]
+'acc_C (%g)'
 """
 
 from __future__ import annotations
@@ -23,17 +25,20 @@ import numpy as np
 import pandas as pd
 
 from .. import assess, model
+from ..signals import display_unit
 from ..controllers import loops
 from ..controllers.lqg import Q1_DEFAULT, Q2_DEFAULT, lqg
 from ..controllers.skyhook import skyhook
 from .ch6 import ACTUATOR_TABLES
 from .rerun import THESIS_ROUGHNESS, THESIS_SPEED_KMH, operating_point
 
-__all__ = ["View", "compute", "draw", "FREQUENCIES"]
+__all__ = ["View", "compute", "display_table", "draw", "FREQUENCIES", "DECIMALS"]
 
 #: Frequencies of the PSD panel (Hz).
 FREQUENCIES = np.linspace(0.1, 30.0, 600)
 _OUTPUTS = ["acc_C", "acc_L", "acc_R", "defl_L", "defl_R", "u_L", "u_R"]
+#: Decimals shown for each display unit by :func:`display_table`.
+DECIMALS = {"%g": 3, "mm": 2, "kN": 2}
 
 
 class View(NamedTuple):
@@ -77,6 +82,26 @@ def compute(speed_kmh: float = THESIS_SPEED_KMH, track_roughness: float = THESIS
     spectra |= {name: assess.psd(cl, p, FREQUENCIES, ["acc_C"])["acc_C"]
                 for name, cl in closed.items()}
     return View(pd.DataFrame(rows).T[_OUTPUTS], spectra)
+
+
+def display_table(view: View) -> pd.DataFrame:
+    """The RMS table of a :class:`View` as the page shows it.
+
+    Columns are labelled with their unit (``acc_C (%g)``) and every value is
+    written with the decimals of its unit (:data:`DECIMALS`), trailing zeros
+    kept: the columns of one unit read alike, whatever their values (a
+    rounded float column shows as few decimals as its values need).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Same index as ``view.table``, string values.
+    """
+    out = {}
+    for col in view.table.columns:
+        unit = display_unit(col)
+        out[f"{col} ({unit})"] = view.table[col].map(f"{{:.{DECIMALS[unit]}f}}".format)
+    return pd.DataFrame(out, index=view.table.index)
 
 
 def draw(view: View, ax=None, title: str = ""):
