@@ -11,16 +11,30 @@ Fails (exit 1) if a page has
 * an error output: a traceback a cell left on the page (a chapter that
   failed to execute; a traceback in a docstring's example on an API page is
   not one), or raw ``{glue...}`` markup (a glued number missing);
+* a stray return value: an output whose text starts with one of
+  :data:`STRAY_PREFIXES` (``Text(0.5, 0.98, ...)`` above a figure whose
+  cell ends in ``fig.suptitle(...)``, ``<matplotlib.legend.Legend at 0x...>``,
+  ``<Figure size ...>``, ``<IPython.core.display.Markdown object>``): end
+  the cell with ``;`` or assign the value;
 * a page too tall to read: taller than :data:`MAX_HEIGHT_PX` at a window
   :data:`WINDOW_WIDTH` px wide (split it), or wider than that window (a
-  wide table or line that does not scroll in its own box).
+  wide table or line that does not scroll in its own box);
+* something cut off at the right edge: a cell output or a table whose
+  content is wider than its box at that window, so that part of it shows
+  only after scrolling the box sideways (wrap long lines, transpose or split
+  a wide table, shorten its labels); or a row of a table printed as text
+  that the box wraps onto a second line (printed lines wrap at the box,
+  ``_ext/static/railvib_book.css``, which garbles a text table's columns).
+  Each offending element is listed with the section it is in and the start
+  of its text.
 
-The size is measured in the page itself: the browser opens a copy of the page
-(beside it, so every relative link resolves) with a small script added that
-writes the document's scroll height and width into an attribute of ``<html>``
-every 250 ms after load, and ``--dump-dom`` prints the last values once
-MathJax and the theme have laid the page out. Pages in :data:`HEIGHT_ALLOWED`
-are measured and reported but do not fail.
+The sizes are measured in the page itself: the browser opens a copy of the
+page (beside it, so every relative link resolves) with a small script added
+that writes the document's scroll height and width, and the elements wider
+than their boxes, into attributes of ``<html>`` every 250 ms after load, and
+``--dump-dom`` prints the last values once MathJax and the theme have laid
+the page out. Pages in :data:`HEIGHT_ALLOWED` are measured and reported but
+do not fail for their height.
 
 Usage: ``python3 .ci/check_book.py [_build/html] [--browser PATH]``. Uses only
 the standard library, so it runs with any Python 3.11+.
@@ -29,6 +43,8 @@ the standard library, so it runs with any Python 3.11+.
 from __future__ import annotations
 
 import argparse
+import html
+import json
 import os
 import re
 import shutil
@@ -45,17 +61,73 @@ WINDOW_WIDTH, WINDOW_HEIGHT = 1400, 1000
 MAX_HEIGHT_PX = 25_000
 #: Pages measured and reported, but not failed, for their height: {page: why}.
 HEIGHT_ALLOWED: dict = {}
+#: How an output's text may not start: the repr of a value a cell returned
+#: by accident (tests/test_notebook_outputs.py applies the same list to the
+#: stored notebooks).
+STRAY_PREFIXES = ("Text(", "<matplotlib.", "[<matplotlib.", "<Figure size",
+                  "<IPython.core.display.", "<Axes")
+#: Content this many px wider than its box counts as cut off (sub-pixel
+#: rounding of table borders stays below it).
+OVERFLOW_TOLERANCE_PX = 2
 #: Injected before </body> of the measured copy (see the module docstring).
-MEASURE_SCRIPT = """<script>(function () {
+#: ``overflow`` lists every cell output (``div.cell_output``) and table
+#: (Markdown tables sit in ``div.pst-scrollable-table-container``) with an
+#: element inside it whose content is wider than its box (``scrollWidth >
+#: clientWidth``), and every printed line of a text table (two or more runs
+#: of several spaces between words) wider than the box that wraps it.
+MEASURE_SCRIPT = r"""<script>(function () {
+  var TOL = %d, canvas = document.createElement("canvas").getContext("2d");
+  function clean(t) { return t.replace(/[#\u00b6]/g, "").replace(/\s+/g, " ").trim(); }
+  function section(el) {
+    for (var n = el; n && n !== document.body; n = n.parentElement) {
+      for (var s = n.previousElementSibling; s; s = s.previousElementSibling) {
+        if (/^H[1-6]$/.test(s.tagName)) return clean(s.textContent);
+        var h = s.querySelectorAll ? s.querySelectorAll("h1,h2,h3,h4,h5,h6") : [];
+        if (h.length) return clean(h[h.length - 1].textContent);
+      }
+    }
+    return "";
+  }
+  function widest(box) {
+    var worst = null, els = [box].concat(Array.prototype.slice.call(box.querySelectorAll("*")));
+    els.forEach(function (e) {
+      if (e.clientWidth > 0 && e.scrollWidth - e.clientWidth > TOL &&
+          (!worst || e.scrollWidth - e.clientWidth > worst.scrollWidth - worst.clientWidth)) worst = e;
+    });
+    return worst;
+  }
+  function wrappedRows(pre) {
+    var st = getComputedStyle(pre);
+    if (!/^(pre-wrap|pre-line|break-spaces)$/.test(st.whiteSpace)) return [];
+    canvas.font = st.font;
+    var room = pre.clientWidth - parseFloat(st.paddingLeft) - parseFloat(st.paddingRight);
+    return pre.textContent.split("\n").filter(function (line) {
+      return /\S {2,}\S.*\S {2,}\S/.test(line) && canvas.measureText(line).width > room + TOL;
+    });
+  }
   function measure() {
-    var d = document.documentElement, b = document.body || d;
+    var d = document.documentElement, b = document.body || d, found = [];
+    var boxes = document.querySelectorAll("div.cell_output, div.pst-scrollable-table-container");
+    boxes.forEach(function (box, k) {
+      var what = box.classList.contains("cell_output") ? "output" : "table";
+      var e = widest(box);
+      if (e) found.push({what: what, section: section(box), text: clean(box.textContent).slice(0, 60),
+                         content: e.scrollWidth, box: e.clientWidth, element: e.tagName.toLowerCase()});
+      box.querySelectorAll("pre").forEach(function (pre) {
+        var rows = wrappedRows(pre);
+        if (rows.length) found.push({what: "text table", section: section(box), rows: rows.length,
+                                     text: clean(rows[0]).slice(0, 60), box: pre.clientWidth});
+      });
+    });
     d.setAttribute("data-railvib-height", Math.max(d.scrollHeight, b.scrollHeight));
     d.setAttribute("data-railvib-width", Math.max(d.scrollWidth, b.scrollWidth));
     d.setAttribute("data-railvib-window", window.innerWidth);
+    d.setAttribute("data-railvib-overflow", JSON.stringify(found));
   }
   window.addEventListener("load", function () { measure(); setInterval(measure, 250); });
-})();</script>"""
+})();</script>""" % OVERFLOW_TOLERANCE_PX
 SIZE = re.compile(r'data-railvib-(height|width|window)="(\d+)"')
+OVERFLOW = re.compile(r'data-railvib-overflow="([^"]*)"')
 
 BROWSERS = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
 #: Console messages that are errors (Chromium prints every console message).
@@ -77,8 +149,10 @@ class Page(HTMLParser):
         self.remote: list[str] = []
         self.tracebacks = 0      # error outputs of cells (myst-nb: class "traceback")
         self.output_text: list[str] = []   # text inside cell outputs (div.cell_output)
+        self.output_blocks: list[str] = []  # text of each <pre> inside a cell output
         self._divs = 0           # depth of open <div>s
         self._outputs: list[int] = []      # depths at which a cell output opened
+        self._pre: list[str] | None = None  # the <pre> of a cell output being read
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
@@ -91,6 +165,8 @@ class Page(HTMLParser):
             self.math += 1
         if "traceback" in classes or "output_error" in classes:
             self.tracebacks += 1
+        if tag == "pre" and self._outputs:
+            self._pre = []
         if tag == "mjx-container":
             self.rendered += 1
         if tag == "mjx-merror":
@@ -106,6 +182,9 @@ class Page(HTMLParser):
 
 
     def handle_endtag(self, tag):
+        if tag == "pre" and self._pre is not None:
+            self.output_blocks.append("".join(self._pre))
+            self._pre = None
         if tag == "div":
             if self._outputs and self._outputs[-1] == self._divs:
                 self._outputs.pop()
@@ -114,10 +193,16 @@ class Page(HTMLParser):
     def handle_data(self, data):
         if self._outputs:
             self.output_text.append(data)
+        if self._pre is not None:
+            self._pre.append(data)
 
     def printed_traceback(self) -> bool:
         """A traceback printed as text by a cell (not a docstring's example)."""
         return "Traceback (most recent call last)" in "".join(self.output_text)
+
+    def stray_outputs(self) -> list[str]:
+        """The outputs whose text starts with one of :data:`STRAY_PREFIXES`."""
+        return [b.strip() for b in self.output_blocks if b.lstrip().startswith(STRAY_PREFIXES)]
 
 
 def browser(explicit: str | None) -> str:
@@ -157,7 +242,24 @@ def size_problems(page: Path, root: Path, dom: str) -> tuple[list[str], list[str
     if sizes["width"] > sizes["window"]:
         problems.append(f"{sizes['width']:,} px wide in a {sizes['window']} px window: "
                         "a wide element does not scroll in its own box")
-    return problems, notes
+    return problems + overflow_problems(dom), notes
+
+
+def overflow_problems(dom: str) -> list[str]:
+    """One line per element the measuring script found wider than its box."""
+    m = OVERFLOW.search(dom)
+    if not m:
+        return ["the widths of the outputs and tables could not be measured"]
+    out = []
+    for e in json.loads(html.unescape(m.group(1))):
+        where = f'under "{e["section"][:50]}"' if e["section"] else "at the top"
+        if e["what"] == "text table":
+            out.append(f'cut off: {e["rows"]} row(s) of a text table wrap in their '
+                       f'{e["box"]} px box, {where}: "{e["text"]}"')
+        else:
+            out.append(f'cut off: {e["what"]} {e["content"]:,} px wide in its {e["box"]} px box '
+                       f'(<{e["element"]}>), {where}: "{e["text"]}"')
+    return out
 
 
 def check(page: Path, root: Path, chrome: str) -> tuple[list[str], list[str]]:
@@ -182,6 +284,8 @@ def check(page: Path, root: Path, chrome: str) -> tuple[list[str], list[str]]:
         problems.append(f"{dom.errors} MathJax error(s) (mjx-merror)")
     if static.tracebacks or dom.printed_traceback():
         problems.append(f"error output: {max(static.tracebacks, 1)} cell(s) show a traceback")
+    for text in static.stray_outputs():
+        problems.append(f"stray return value shown: {text[:100]!r}")
     raw_glue = re.findall(r"\{glue(?::\w+)?\}`[^`]*`", proc.stdout)
     if raw_glue:
         problems.append(f"raw glue markup: {', '.join(dict.fromkeys(raw_glue))[:200]}")
