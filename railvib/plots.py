@@ -41,12 +41,12 @@ def curve_styles(names, highlight=()) -> dict:
     ----------
     names : sequence of str
         The curves, in drawing order.
-    highlight : collection of str, optional
+    highlight : sequence of str, optional
         Names drawn thick and dashed (a user's design beside the thesis's).
 
     Returns
     -------
-    dict of str to dict
+    dict
         ``{name: {"color", "ls", "lw"}}``, keyword arguments of
         :meth:`matplotlib.axes.Axes.plot`.
 

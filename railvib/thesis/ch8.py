@@ -247,7 +247,7 @@ def table_8_2_your_run(*, speed_kmh: float = 198.0,
 
     Returns
     -------
-    dict of str to float
+    dict
         RMS of every output of the table (``acc_C`` ... ``V_3``) in its
         display unit (%g, mm, kN, V).
     """
