@@ -6,6 +6,7 @@ before anything is written, and an unstable controller is a row, not a crash."""
 import importlib.util
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -270,3 +271,21 @@ def test_monte_carlo_mass_range_follows_the_vehicle():
     heavy = benchmark.ranges_for(benchmark.read_vehicle(VEHICLE))
     assert heavy.mass[0] == 45000.0
     assert heavy.mass[1] / heavy.mass[0] == pytest.approx(thesis.mass[1] / thesis.mass[0])
+
+
+def test_printed_tables_fit_80_columns_and_keep_every_column(capsys):
+    """The tables of the command (and of the book's worked examples) come in parts
+    narrow enough not to wrap, and together they show every column of rows()."""
+    args = ["--controller", str(CONTROLLER), "--designs", "passive,K_sky,K_LQG",
+            "--draws", "4", "--quiet"]
+    assert benchmark.main(args) == 0
+    lines = capsys.readouterr().out.splitlines()
+    table_lines = [ln for ln in lines if re.search(r"\S {2,}\S", ln)]   # rows: runs of spaces
+    assert len(table_lines) >= 5 * (2 + 4)              # five parts: head, rule, four designs
+    assert max(map(len, table_lines)) <= 82
+    bench = benchmark.run(benchmark.prepare(None, [CONTROLLER], "passive,K_sky"), draws=0)
+    parts = benchmark.table_parts(bench)
+    nominal, robust = benchmark.rows(bench)
+    shown = {k for _, part in parts for k in part[0]}
+    assert shown == set(nominal[0]) | set(robust[0])
+    assert all("design" in part[0] for _, part in parts)

@@ -94,7 +94,7 @@ from . import beyond, designs as registry
 __all__ = ["BenchmarkInputError", "VEHICLE_FIELDS", "DEFAULT_DRAWS", "read_vehicle",
            "load_controller", "setup_for", "robustness_setup", "ranges_for", "Inputs",
            "prepare", "Benchmark", "run", "document", "conditions", "rows", "format_rows",
-           "tables", "signal_table", "specification", "psd_figure", "speed_figure",
+           "table_parts", "tables", "signal_table", "specification", "psd_figure", "speed_figure",
            "monte_carlo_figure", "figures", "write", "main"]
 
 
@@ -686,16 +686,43 @@ def format_rows(rows_: list[dict]) -> str:
     return "\n".join([line(head), line(["-" * w for w in widths])] + [line(b) for b in body])
 
 
-def tables(bench: Benchmark) -> str:
-    """The printed report: conditions, the two tables, failures and notes."""
+def _columns(rows_: list[dict], keys) -> list[dict]:
+    """``rows_`` with only the columns ``keys``, in that order."""
+    return [{k: r[k] for k in keys} for r in rows_]
+
+
+def table_parts(bench: Benchmark) -> list[tuple[str, list[dict]]]:
+    """The two tables of :func:`rows` in five parts, ``[(heading, rows), ...]``.
+
+    Each part is about 80 characters wide as text (:func:`format_rows`), so
+    that it fits a terminal and the book's page without wrapping, and starts
+    with the design's name: the nominal RMS, the comfort at the centre, the
+    limits and the speed sweep, the Monte Carlo, the spillover.
+    """
     nominal, robust = rows(bench)
     lo, hi = study.SPEEDS_KMH[0], study.SPEEDS_KMH[-1]
-    out = conditions(bench) + [
-        "", "Nominal loop, ranked by N_MV,z at the centre (RMS of the centre and end "
-        "accelerations in %g, the largest deflection, force and voltage RMS; * your "
-        "controllers):", format_rows(nominal), "",
-        f"Limits (share of time beyond, Gaussian), speed sweep {lo:g}-{hi:g} km/h with the "
-        "designs fixed, Monte Carlo (stable draws), spillover:", format_rows(robust)]
+    first = ["rank", "design"]
+    rms = first + ["stable", "acc_C %g", "acc_L %g", "acc_R %g", "defl mm", "u kN", "V"]
+    ride = first + ["Wb m/s²", "N_MV,z", "EN 12299", "Wz"]
+    keys = list(robust[0]) if robust else []     # design, 3 limits, 2 speed, 3 Monte Carlo, spillover
+    return [
+        ("Nominal loop, ranked by N_MV,z at the centre: RMS of the centre and end "
+         "accelerations (%g), the largest deflection, force and voltage RMS (* your "
+         "controllers):", _columns(nominal, rms)),
+        ("Comfort at the centre (EN 12299 and Sperling):", _columns(nominal, ride)),
+        (f"Limits (share of time beyond, Gaussian) and the speed sweep {lo:g}-{hi:g} km/h "
+         "with the designs fixed:", _columns(robust, keys[:6])),
+        ("Monte Carlo (stable draws):", _columns(robust, keys[:1] + keys[6:9])),
+        ("Spillover (the designs on a body with more bending modes):",
+         _columns(robust, keys[:1] + keys[9:]))]
+
+
+def tables(bench: Benchmark) -> str:
+    """The printed report: conditions, the tables (:func:`table_parts`),
+    failures and notes."""
+    out = conditions(bench)
+    for heading, part in table_parts(bench):
+        out += ["", heading, format_rows(part)]
     for name, msg in bench.failed.items():
         out.append(f"{name}: not assessed, its design failed for this vehicle: {msg}")
     for name, a in bench.results.items():
