@@ -43,6 +43,15 @@ def test_side_by_side_puts_each_value_under_its_row_and_column():
         report.side_by_side(ROWS, "missing")
 
 
+def test_side_by_side_transposed_has_the_printed_columns_as_rows():
+    df = report.side_by_side(ROWS, "T", transpose=True)
+    assert list(df.index) == ["x", "y"]
+    assert list(df.columns) == [(r, s) for r in "abcd" for s in ("thesis", "railvib")]
+    assert df.loc["x", ("a", "railvib")] == 1.01 and df.loc["y", ("d", "thesis")] == 4.0
+    assert df.loc["y", ("b", "thesis")] == ""                  # b has no y: blank
+    assert df.loc["x", ("c", "railvib")] == ""                 # c has no x
+
+
 def test_scorecard_frame_and_counts():
     df = report.scorecard_frame(ROWS)
     assert df["dev %"].tolist()[:3] == pytest.approx([1.0, 50.0, 0.0])

@@ -116,24 +116,31 @@ def folded_tables(rows: list[dict], decimals: int = 4) -> str:
     return "\n".join(blocks)
 
 
-def side_by_side(rows: list[dict], table: str, decimals: int | None = 4) -> pd.DataFrame:
+def side_by_side(rows: list[dict], table: str, decimals: int | None = 4,
+                 transpose: bool = False) -> pd.DataFrame:
     """One published table with the thesis value and ours in adjacent columns.
 
     Index: the table's rows; columns: (printed column label, "thesis" |
-    "railvib"), in the printed order. Values are rounded to ``decimals``
-    places, or left as they are with ``decimals=None``. A cell the thesis
-    does not print is an empty string (not NaN), so rendered tables show a
-    blank; the frame then has object columns.
+    "railvib"), in the printed order. With ``transpose`` the other way
+    round: index the printed columns, columns (printed row label, "thesis" |
+    "railvib"); a table of few rows and many columns then fits a page.
+    Values are rounded to ``decimals`` places, or left as they are with
+    ``decimals=None``. A cell the thesis does not print is an empty string
+    (not NaN), so rendered tables show a blank; the frame then has object
+    columns.
     """
     sel = [r for r in rows if r["table"] == table]
     if not sel:
         raise KeyError(f"no scorecard rows for {table!r}")
     columns = list(dict.fromkeys(r["column"] for r in sel))
     index = list(dict.fromkeys(r["row"] for r in sel))
+    if transpose:
+        index, columns = columns, index
     data = {}
     for col in columns:
         for source, key in (("thesis", "thesis"), ("railvib", "reproduced")):
-            data[(col, source)] = [next((r[key] for r in sel if r["row"] == i and r["column"] == col),
+            data[(col, source)] = [next((r[key] for r in sel
+                                         if (r["column"], r["row"]) == ((i, col) if transpose else (col, i))),
                                         float("nan")) for i in index]
     df = pd.DataFrame(data, index=index)
     df.columns = pd.MultiIndex.from_tuples(df.columns)
