@@ -25,17 +25,19 @@ from .params import GRAVITY, VehicleParams
 
 __all__ = ["psd_comparison", "time_responses", "mode_shapes", "body_outline", "curve_styles"]
 
-#: Line styles of :func:`curve_styles`; the dashed line is left for highlighted curves.
-LINE_STYLES = ("-", "-.", ":", (0, (6, 2, 1, 2, 1, 2)))
+#: Line styles of :func:`curve_styles`, per ten curves: the first ten alternate solid
+#: and dash-dot, the next ten dash-dot-dot and dotted. The dashed line is left for
+#: highlighted curves.
+LINE_STYLES = (("-", "-."), ((0, (6, 2, 1, 2, 1, 2)), ":"))
 
 
 def curve_styles(names, highlight=()) -> dict:
     """A colour and a line style for each of many curves on one axes.
 
-    Colours follow matplotlib's ten-colour cycle (``tab10``) and line
-    styles the four of :data:`LINE_STYLES`, both by position, so that
-    neighbouring curves differ in both and no two of the first twenty share
-    the pair (ten colours alone repeat from the eleventh curve on).
+    Colours follow matplotlib's ten-colour cycle (``tab10``) by position,
+    and line styles :data:`LINE_STYLES`, so that neighbouring curves differ
+    in both and a curve differs in style from the one ten places away, which
+    has its colour (ten colours alone repeat from the eleventh curve on).
 
     Parameters
     ----------
@@ -63,7 +65,7 @@ def curve_styles(names, highlight=()) -> dict:
     for k, name in enumerate(names):
         mine = name in highlight
         out[name] = {"color": colours[k % len(colours)],
-                     "ls": "--" if mine else LINE_STYLES[k % len(LINE_STYLES)],
+                     "ls": "--" if mine else LINE_STYLES[(k // 10) % 2][k % 2],
                      "lw": 2.5 if mine else 1.3}
     return out
 

@@ -16,6 +16,9 @@ def test_twelve_curves_have_twelve_different_styles():
     assert len(pairs) == len(names)
     for a, b in zip(names, names[1:]):                     # neighbours differ in both
         assert styles[a]["color"] != styles[b]["color"] and styles[a]["ls"] != styles[b]["ls"]
+    for k in (0, 1):                                        # the same colour ten places on
+        a, b = styles[names[k]], styles[names[k + 10]]
+        assert a["color"] == b["color"] and a["ls"] != b["ls"]
     assert styles["design 5"]["ls"] == "--" and styles["design 5"]["lw"] > styles["design 4"]["lw"]
     assert all(s["ls"] != "--" for n, s in styles.items() if n != "design 5")
 
