@@ -22,8 +22,8 @@ as named state-space systems (:class:`Feedback`), see
 
 Perturbations (:class:`Ranges`), each drawn independently:
 
-* body mass from empty to crush-laden, ``mass`` (kg, absolute bounds,
-  uniform); the pitch inertia is scaled with the mass (payload spread
+* body mass from empty to crush-laden, ``mass`` (factors on the vehicle's
+  own body mass, uniform); the pitch inertia is scaled with the mass (payload spread
   along the body);
 * first bending frequency, relative ``bending`` (±15 %, uniform);
 * modal damping of the bending modes, ``damping`` (absolute 0.02-0.08,
@@ -87,12 +87,14 @@ METHODS = ("fast", "reference")
 class Ranges:
     """Bounds of the perturbations (module doc).
 
-    ``mass`` (kg) and ``damping`` (-) are absolute bounds; ``bending`` and
+    ``mass`` the bounds of the body mass as factors on the vehicle's own
+    (empty to crush-laden: the thesis's 38 t body loaded to 48 t, the same
+    ratio for any vehicle); ``damping`` (-) absolute bounds; ``bending`` and
     ``suspension`` relative half-widths; ``actuator`` the factor ``r`` of
     the log-uniform corner ``[w0 / r, w0 r]`` (1 holds it at the nominal).
     """
 
-    mass: tuple = (38000.0, 48000.0)
+    mass: tuple = (1.0, 48000.0 / 38000.0)
     bending: float = 0.15
     damping: tuple = (0.02, 0.08)
     suspension: float = 0.20
@@ -312,7 +314,7 @@ def draw(p: VehicleParams, n: int, seed: int = 0, ranges: Ranges = Ranges()) -> 
         the factor on the force actuators' nominal lag corner.
     """
     rng = np.random.default_rng(seed)
-    mass = rng.uniform(*ranges.mass, n)
+    mass = p.body_mass * rng.uniform(*ranges.mass, n)
     bend = rng.uniform(1 - ranges.bending, 1 + ranges.bending, n)
     damp = rng.uniform(*ranges.damping, n)
     susp = rng.uniform(1 - ranges.suspension, 1 + ranges.suspension, (n, len(SUSPENSION_FIELDS)))

@@ -295,11 +295,19 @@ def test_a_thesis_design_that_fails_for_the_vehicle_is_reported(capsys):
 
 
 def test_monte_carlo_mass_range_follows_the_vehicle():
-    thesis = benchmark.ranges_for(thesis_defaults())
-    assert thesis == __import__("railvib").robustness.Ranges()     # the thesis's, exactly
-    heavy = benchmark.ranges_for(benchmark.read_vehicle(VEHICLE))
-    assert heavy.mass[0] == 45000.0
-    assert heavy.mass[1] / heavy.mass[0] == pytest.approx(thesis.mass[1] / thesis.mass[0])
+    """A heavier car's Monte Carlo draws around its own mass, by the same ratio
+    (empty to crush-laden) as the thesis's 38-48 t."""
+    from railvib import robustness
+    thesis = thesis_defaults()
+    heavy = benchmark.read_vehicle(VEHICLE)
+    assert heavy.body_mass == 45000.0
+    for p in (thesis, heavy):
+        m = np.array([d.params.body_mass for d in robustness.draw(p, 400, seed=2)])
+        assert p.body_mass <= m.min() and m.max() <= p.body_mass * 48.0 / 38.0
+        assert m.max() > p.body_mass * 1.2           # the range is covered, not a point
+    m = np.array([d.params.body_mass for d in robustness.draw(thesis, 400, seed=2)])
+    np.testing.assert_allclose([m.min(), m.max()], [38000, 48000], rtol=0.01)
+    assert benchmark.ranges_for(heavy) == robustness.Ranges()
 
 
 def test_printed_tables_fit_80_columns_and_keep_every_column(capsys):

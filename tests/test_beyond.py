@@ -69,7 +69,7 @@ def test_draw_ranges(p):
     r = robustness.Ranges()
     ps = [d.params for d in robustness.draw(p, 200, seed=1)]
     m = np.array([q.body_mass for q in ps])
-    assert r.mass[0] <= m.min() and m.max() <= r.mass[1]
+    assert p.body_mass * r.mass[0] <= m.min() and m.max() <= p.body_mass * r.mass[1]
     f = np.array([q.first_bending_frequency for q in ps]) / p.first_bending_frequency
     assert 0.85 <= f.min() and f.max() <= 1.15
     assert all(0.02 <= q.bending_damping <= 0.08 for q in ps)

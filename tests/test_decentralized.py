@@ -6,13 +6,14 @@ import pytest
 from railvib import assess
 from railvib.controllers import loops, decentralized as dc, structural_damping as sd
 from railvib.thesis import ch7, errata, scorecard
-from railvib.thesis.ch7 import PUBLISHED, compute
+from railvib.thesis.ch7 import PUBLISHED
+from railvib.thesis.evaluate import evaluate
 
 
 def _rows(p, cal, printed, table, row):
     entries = [e for e in PUBLISHED if e.table == table and e.row == row]
     assert entries, (table, row)
-    return [(e, printed.judge(e, compute(p, e.quantity, cal))) for e in entries]
+    return [(e, printed.judge(e, evaluate(e.quantity, p, cal))) for e in entries]
 
 
 def _k1_args(cal, n=3):

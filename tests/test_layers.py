@@ -358,3 +358,35 @@ def test_printed_data_imports_no_computation():
     calib = imported_modules((PACKAGE / "thesis" / "calibrations.py").read_text(),
                              "railvib.thesis.calibrations")
     assert not {m for m in calib if m.split(".")[-1].startswith("ch") and "printed" not in m}
+
+
+#: The thesis layer's chapter modules (how each printed number is computed).
+CHAPTER_MODULES = {f"railvib.thesis.ch{n}" for n in range(3, 10)} | {"railvib.thesis.beyond"}
+
+
+def _chapter_imports(path: Path) -> list:
+    imports = imported_modules(path.read_text(), _module_name(path), path.name == "__init__.py")
+    own = _module_name(path)
+    return sorted(m for m in imports for c in CHAPTER_MODULES
+                  if (m == c or m.startswith(c + ".")) and c != own)
+
+
+def test_no_chapter_module_imports_another():
+    """Chapter modules share through the one evaluator, the printed data and the
+    registry, never through each other."""
+    bad = {}
+    for n in range(3, 10):
+        f = PACKAGE / "thesis" / f"ch{n}.py"
+        if f.exists() and _chapter_imports(f):
+            bad[f.name] = _chapter_imports(f)
+    f = PACKAGE / "thesis" / "beyond.py"
+    if _chapter_imports(f):
+        bad[f.name] = _chapter_imports(f)
+    assert not bad, bad
+
+
+def test_benchmark_and_explorer_import_no_chapter_module():
+    """The benchmark (a product feature) and the explorer depend on the registry
+    and the printed data, not on how a chapter computes its tables."""
+    for name in ("benchmark.py", "explore.py"):
+        assert _chapter_imports(PACKAGE / "thesis" / name) == [], name

@@ -96,7 +96,8 @@ def test_draws_and_actuator_range(p):
     assert abs(np.mean(f < 1) - 0.5) < 0.08
     # the vehicle fields are drawn first, as before the actuator was added
     rng = np.random.default_rng(3)
-    np.testing.assert_array_equal([d.params.body_mass for d in ds], rng.uniform(*r.mass, 400))
+    np.testing.assert_array_equal([d.params.body_mass for d in ds],
+                                  p.body_mass * rng.uniform(*r.mass, 400))
     fixed = robustness.draw(p, 5, seed=3, ranges=robustness.Ranges(actuator=1.0))
     assert all(d.actuator == 1.0 for d in fixed)
 

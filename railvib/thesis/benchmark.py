@@ -92,7 +92,7 @@ from ..model import TRACK_INPUTS
 from ..params import GRAVITY, VehicleParams, out_of_range, thesis_defaults
 from ..setup import Setup
 from ..studies import benchmark as study
-from . import beyond, designs as registry
+from . import designs as registry
 
 __all__ = ["BenchmarkInputError", "VEHICLE_FIELDS", "DEFAULT_DRAWS", "read_vehicle",
            "load_controller", "setup_for", "robustness_setup", "ranges_for", "Inputs",
@@ -336,18 +336,16 @@ def setup_for(vehicle: VehicleParams | None = None) -> Setup:
 def robustness_setup(setup: Setup) -> Setup:
     """The Monte Carlo's setup: ``setup`` with the suspension forces behind
     the first-order lag of chapter 10 (corner
-    :data:`railvib.thesis.beyond.ACTUATOR_CORNER`, rad/s)."""
-    return setup.at(actuator="lag", lag_corner=beyond.ACTUATOR_CORNER)
+    :data:`railvib.thesis.designs.ACTUATOR_CORNER`, rad/s)."""
+    return setup.at(actuator="lag", lag_corner=registry.ACTUATOR_CORNER)
 
 
 def ranges_for(vehicle: VehicleParams) -> robustness.Ranges:
     """Perturbation ranges of the Monte Carlo for ``vehicle``: those of
-    :class:`railvib.robustness.Ranges`, with the body mass drawn from the
-    vehicle's own (empty) mass up by the same ratio as the default range
-    over the thesis's body mass (empty to crush-laden)."""
-    lo, hi = robustness.Ranges().mass
-    m0, m = thesis_defaults().body_mass, vehicle.body_mass
-    return robustness.Ranges(mass=(m * lo / m0, m * hi / m0))
+    :class:`railvib.robustness.Ranges`, whose body-mass bounds are factors on
+    the vehicle's own mass (empty to crush-laden), so any vehicle is drawn
+    around itself."""
+    return robustness.Ranges()
 
 
 @dataclass(frozen=True)
@@ -517,7 +515,9 @@ def document(bench: Benchmark) -> dict:
            "monte_carlo": {"draws": bench.draws, "seed": bench.seed,
                            "actuator": bench.robustness_setup.actuator,
                            "lag_corner": bench.robustness_setup.lag_corner,
-                           "ranges": dataclasses.asdict(bench.ranges)},
+                           # the body-mass bounds in kg for this vehicle (SI), the others as drawn
+                           "ranges": {**dataclasses.asdict(bench.ranges), "mass": [
+                               bench.inputs.vehicle.body_mass * m for m in bench.ranges.mass]}},
            "designs": {}}
     for name, a in bench.results.items():
         source = inp.controller_files.get(name, "thesis")
@@ -583,7 +583,8 @@ def conditions(bench: Benchmark) -> list[str]:
                  f"{lim.deflection * 1e3:g} mm deflection")
     if bench.draws:
         lines.append(f"Monte Carlo: {bench.draws} vehicles (seed {bench.seed}), body mass "
-                     f"{r.mass[0] / 1e3:.3g}-{r.mass[1] / 1e3:.3g} t, bending frequency "
+                     f"{p.body_mass * r.mass[0] / 1e3:.3g}-{p.body_mass * r.mass[1] / 1e3:.3g} t, "
+                     "bending frequency "
                      f"±{100 * r.bending:g} %, modal damping {r.damping[0]:g}-{r.damping[1]:g}, "
                      f"suspension ±{100 * r.suspension:g} %, suspension forces behind a lag of "
                      f"corner {bench.robustness_setup.lag_corner:g} rad/s drawn within a "
@@ -650,7 +651,8 @@ def specification(setup: Setup | None = None, draws: int = DEFAULT_DRAWS,
         f"spillover: the designs closed around the body with "
         f"{', '.join(map(str, study.SPILLOVER_MODES))} bending modes",
         f"Monte Carlo: {draws} vehicles per design (seed {seed}; the same vehicles for every "
-        f"design), body mass {r.mass[0]:g}-{r.mass[1]:g} kg, first bending frequency "
+        f"design), body mass {p.body_mass * r.mass[0]:g}-{p.body_mass * r.mass[1]:g} kg, "
+        "first bending frequency "
         f"±{100 * r.bending:g} %, modal damping {r.damping[0]:g}-{r.damping[1]:g}, each "
         f"suspension element ±{100 * r.suspension:g} %, suspension forces behind a "
         f"first-order lag of corner {rob.lag_corner:g} rad/s times a factor drawn "

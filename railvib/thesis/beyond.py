@@ -15,7 +15,8 @@ import numpy as np
 from .. import assess, robustness, studies
 from ..params import GRAVITY, VehicleParams
 from ..studies import robust
-from . import ch6, ch8, designs, rerun
+from . import designs, rerun
+from .printed import Quantity
 
 __all__ = ["CONTROLLERS", "LABELS", "REDESIGNED", "ACTUATOR_CORNER", "SATURATION_NAMES",
            "setup", "mc_setup", "mpc_check", "robustness_setup"]
@@ -26,11 +27,9 @@ CONTROLLERS = designs.THESIS_DESIGNS
 LABELS = designs.labels(CONTROLLERS)
 #: Designs the speed sweep also makes anew at each speed (Riccati or one Lyapunov solve).
 REDESIGNED = tuple(designs.factories())
-#: Nominal corner (rad/s) of the suspension force actuators in the Monte Carlo,
-#: the first-order lag with which chapter 6 reproduces the thesis's
-#: "with real act." rows (``railvib.thesis.ch6.LAG_CORNER``, reading E6.4;
-#: ``railvib.thesis.ch6.lag_window`` gives the corners that fit those rows).
-ACTUATOR_CORNER = ch6.LAG_CORNER
+#: Nominal corner (rad/s) of the suspension force actuators in the Monte Carlo
+#: (:data:`railvib.thesis.designs.ACTUATOR_CORNER`).
+ACTUATOR_CORNER = designs.ACTUATOR_CORNER
 #: The designs of the saturation study (the flexible-model LQG of chapter 6
 #: and the constant-weight H2 design with piezo of Table 8.1).
 SATURATION_NAMES = ("K_LQG", "H2")
@@ -54,7 +53,8 @@ def mc_setup(p: VehicleParams | None = None, n_modes: int = 2, actuator: str = "
 def mpc_check(p: VehicleParams, cal) -> dict:
     """Centre-acceleration RMS (%g) of the MPC fixed gain: exact sampled loop
     (Table 8.4's computation) and the continuous u = F x of the registry."""
-    sampled = ch8.table_8_4(p, cal)["with piezo"]["acc_C"]
+    from .evaluate import evaluate
+    sampled = evaluate(Quantity("ch8_rms", "8.4", True, "acc_C"), p, cal)
     s = setup(p)
     cl = studies.loop(s, designs.design("MPC", s))
     return {"sampled": sampled, "continuous": assess.to_display(assess.rms(cl, p, ["acc_C"]))["acc_C"]}

@@ -37,7 +37,7 @@ from ..controllers.lqg import lqg, Q1_DEFAULT, Q2_DEFAULT
 from ..controllers.skyhook import skyhook
 from ..model import vehicle
 from ..params import VehicleParams
-from . import ch4, ch5
+from .printed import ch5 as printed_ch5
 from .rerun import THESIS_ROUGHNESS, THESIS_SPEED_KMH, operating_point
 from .printed import Published
 from .printed.ch6 import (ACTUATOR_TABLES, IDEAL_ROW, LAG_ACTUATOR, LAG_READING, PUBLISHED,
@@ -62,7 +62,7 @@ class LagCandidate(NamedTuple):
 
 
 def _printed_bandwidth_hz() -> float:
-    (e,) = [e for e in ch5.PUBLISHED if e.quantity == ("hydraulic", "bandwidth")]
+    (e,) = [e for e in printed_ch5.PUBLISHED if e.quantity == ("hydraulic", "bandwidth")]
     return e.thesis
 
 
@@ -124,9 +124,7 @@ def _loop_rms(p: VehicleParams, ctrl: tuple, plant_flexible: bool, actuator) -> 
 def compute(p: VehicleParams, quantity: tuple, cal=None) -> float:
     """Value of a chapter-6 quantity (see module doc) in its table's unit."""
     kind, *args = quantity
-    if kind == "passive_rms":
-        return ch4.compute(p, quantity)
-    if kind != "ch6_rms":
+    if kind != "ch6_rms":              # passive rows are chapter 4's (railvib.thesis.evaluate)
         raise KeyError(f"unknown quantity {quantity!r}")
     ctrl, plant_flexible, actuator, output = args
     return _loop_rms(p, tuple(ctrl), bool(plant_flexible), actuator)[output]

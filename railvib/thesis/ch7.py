@@ -39,7 +39,6 @@ from .. import assess, model
 from ..controllers.skyhook import skyhook
 from ..controllers import decentralized as dc, structural_damping as sd
 from ..params import VehicleParams
-from . import ch6
 from .printed.ch7 import K2_ALONE, PUBLISHED
 from .rerun import THESIS_ROUGHNESS, THESIS_SPEED_KMH, operating_point
 
@@ -81,8 +80,6 @@ def compute(p: VehicleParams, quantity: tuple, cal) -> float:
     if kind == "ch7_rms":
         config, k2, output = args
         return rms(p, cal, config, k2)[output]
-    if kind == "ch6_rms":
-        return ch6.compute(p, quantity)
     raise KeyError(f"unknown quantity {quantity!r}")
 
 

@@ -23,7 +23,7 @@ from functools import lru_cache
 
 from .. import assess, model
 from ..params import VehicleParams
-from . import ch7, ch8
+from .printed import Quantity
 from .printed.ch9 import PUBLISHED, STRATEGIES
 from .rerun import THESIS_ROUGHNESS, THESIS_SPEED_KMH, operating_point
 
@@ -40,13 +40,14 @@ def strategy_accelerations(p: VehicleParams, cal, strategy: str) -> dict:
     """RMS body accelerations (%g) of a strategy's closed loop."""
     if strategy == "passive":
         return assess.to_display(assess.rms(model.vehicle(p), p, model.ACC_OUTPUTS))
-    if strategy == "D_1":
-        return ch7.rms(p, cal, 3, "sky")
-    if strategy == "D_2":
-        return ch7.rms(p, cal, 3, "rLQG")
+    # the other chapters' loops, through the one evaluator of printed quantities
+    from .evaluate import evaluate
+    if strategy in ("D_1", "D_2"):
+        k2 = "sky" if strategy == "D_1" else "rLQG"
+        return {out: evaluate(Quantity("ch7_rms", 3, k2, out), p, cal) for out in model.ACC_OUTPUTS}
     if strategy in _CENTRALIZED:
-        r = ch8.rms(p, cal, _CENTRALIZED[strategy], True)
-        return {out: r[out] for out in model.ACC_OUTPUTS}
+        return {out: evaluate(Quantity("ch8_rms", _CENTRALIZED[strategy], True, out), p, cal)
+                for out in model.ACC_OUTPUTS}
     raise KeyError(f"unknown strategy {strategy!r}")
 
 

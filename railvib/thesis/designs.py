@@ -43,9 +43,16 @@ from ..controllers.design import Design, passive
 from ..params import VehicleParams, thesis_defaults
 from ..setup import Setup
 from . import calibrations
+from .printed.ch6 import LAG_ACTUATOR
 
 __all__ = ["Entry", "REGISTRY", "THESIS_DESIGNS", "register", "design", "designs",
-           "factories", "labels", "thesis_setup", "CONFIGURATION"]
+           "factories", "labels", "thesis_setup", "CONFIGURATION", "ACTUATOR_CORNER"]
+
+#: Corner (rad/s) of the thesis's real suspension actuator as a first-order
+#: lag: the corner with which chapter 6 reproduces the "with real act." rows
+#: (the corner of their printed key, ``railvib.thesis.printed.ch6.LAG_ACTUATOR``,
+#: reading E6.4; ``railvib.thesis.ch6.lag_window`` gives the corners that fit).
+ACTUATOR_CORNER = LAG_ACTUATOR[1]
 
 #: The piezo configuration of chapters 8-10 (Fig. 5.14).
 CONFIGURATION = 3

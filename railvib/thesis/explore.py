@@ -29,7 +29,7 @@ from ..signals import display_unit
 from ..controllers import loops
 from ..controllers.lqg import Q1_DEFAULT, Q2_DEFAULT, lqg
 from ..controllers.skyhook import skyhook
-from .ch6 import ACTUATOR_TABLES
+from .printed.ch6 import ACTUATOR_TABLES
 from .rerun import THESIS_ROUGHNESS, THESIS_SPEED_KMH, operating_point
 
 __all__ = ["View", "compute", "display_table", "draw", "FREQUENCIES", "DECIMALS"]
