@@ -7,7 +7,10 @@ outputs kept in git are those the book shows, so they are checked here, with
 the prefixes ``.ci/check_book.py`` fails on in the built pages
 (``STRAY_PREFIXES``). An output's ``text/plain`` counts only when it is what
 a reader sees: a figure's or a table's ``text/plain`` (``<Figure size ...>``
-beside its PNG) is a fallback no page shows.
+beside its PNG) is a fallback no page shows. The plain-text form of rich
+Markdown or HTML outputs is what a text reader of the stored notebook (or of
+a run's summary) sees, so it must not be IPython's object repr either
+(:mod:`railvib.display`).
 """
 
 import importlib.util
@@ -36,8 +39,9 @@ def shown_texts(output: dict) -> list[str]:
     if output.get("output_type") == "stream":
         return ["".join(output.get("text", ""))]
     data = output.get("data", {})
-    if output.get("output_type") in ("execute_result", "display_data") and set(data) == {"text/plain"}:
-        return ["".join(data["text/plain"])]
+    if output.get("output_type") in ("execute_result", "display_data") and "text/plain" in data:
+        if set(data) == {"text/plain"} or not set(data) & {"image/png", "image/jpeg", "image/svg+xml"}:
+            return ["".join(data["text/plain"])]
     return []
 
 
@@ -58,6 +62,11 @@ def test_the_rule_finds_a_stray_value_and_ignores_a_figures_fallback():
               "data": {"text/plain": "<matplotlib.legend.Legend at 0x7f63>"}}
     assert [t.lstrip().startswith(PREFIXES) for o in (suptitle, figure, legend)
             for t in shown_texts(o)] == [True, True]
+    markdown = {"output_type": "display_data",
+                "data": {"text/markdown": "**x**", "text/plain": "<IPython.core.display.Markdown object>"}}
+    ours = {"output_type": "display_data", "data": {"text/markdown": "**x**", "text/plain": "**x**"}}
+    assert [t.lstrip().startswith(PREFIXES) for o in (markdown, ours) for t in shown_texts(o)] \
+        == [True, False]
 
 
 @pytest.mark.parametrize("nb_path", NOTEBOOKS, ids=lambda p: p.stem)
