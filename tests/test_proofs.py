@@ -78,9 +78,9 @@ def test_property_erratum_entries(rows):
 
 
 def test_every_chosen_reading_has_its_counterfactual(rows):
-    values = counterfactual.stored_values()
-    assert set(values) == set(counterfactual.CHOSEN) == {"E5.2", "E6.4"}
     deps = scorecard.stored_dependencies()
+    values = counterfactual.stored_values(scorecard.published(), deps)
+    assert set(values) == set(counterfactual.CHOSEN) == {"E5.2", "E6.4"}
     for rid, cands in counterfactual.CHOSEN.items():
         assert set(values[rid]) == set(cands[1:])
         concerned = {e.key for e in counterfactual.concerned(scorecard.published(), deps, rid)}

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 from . import errata
 
-__all__ = ["KINDS", "Rule", "RULES", "cause_of", "attach", "MissWithoutCause"]
+__all__ = ["KINDS", "Rule", "RULES", "cause_of", "attach", "outputs_of", "MissWithoutCause"]
 
 #: The kinds of cause, in the order the book lists them.
 KINDS = ("unprinted", "lead", "unexplained")
@@ -137,18 +137,21 @@ def cause_of(row: dict) -> dict | None:
     return None
 
 
-def attach(rows: list[dict], outputs: dict | None = None) -> None:
+def outputs_of(entries) -> dict:
+    """``{key: output name}`` of printed entries (the last argument of their
+    quantity when it names a signal), what :func:`attach` matches rules on."""
+    return {e.key: _output(e.quantity) for e in entries}
+
+
+def attach(rows: list[dict], outputs: dict) -> None:
     """Give every missing row its ``cause`` (None for the others), in place.
 
     A reprint that misses takes the cause of the entry it reprints.
 
     ``outputs`` maps a row's key to the output name its quantity computes
-    (default: read from the printed entries). Raises
-    :class:`MissWithoutCause` naming every missing row that no rule explains.
+    (:func:`outputs_of`). Raises :class:`MissWithoutCause` naming every
+    missing row that no rule explains.
     """
-    if outputs is None:
-        from .scorecard import published
-        outputs = {e.key: _output(e.quantity) for e in published()}
     unexplained, by_key = [], {r["key"]: r for r in rows}
     for r in rows:            # thesis order: a reprint comes after what it reprints
         r["cause"] = None

@@ -57,6 +57,7 @@ import numpy as np
 
 from ..controllers import centralized, mpc
 from ..params import VehicleParams, thesis_defaults
+from . import designs
 from .printed.ch8 import PUBLISHED
 
 __all__ = ["PUBLISHED", "study", "compute", "rms", "design", "table_8_4", "your_run",
@@ -77,14 +78,8 @@ def design(p: VehicleParams, cal, table: str, with_piezo: bool):
 
 
 def _design(p, pz, cfg, levels, table, with_piezo):
-    if table == "8.1":
-        return centralized.h2_design(p, centralized.constant_weights(p), with_piezo, pz, cfg)
-    if table == "8.2":
-        return centralized.h2_design(p, centralized.dynamic_weights(p), with_piezo, pz, cfg)
-    if table == "8.3":
-        return centralized.hinf_design(p, centralized.hinf_weights(p), with_piezo, pz, cfg,
-                                       margin=1.0 + levels[1 if with_piezo else 0])
-    raise KeyError(f"unknown chapter-8 design table {table!r}")
+    margin = 1.0 + levels[1 if with_piezo else 0] if table == "8.3" else None
+    return designs.table_design(p, pz, cfg, table, with_piezo, margin)
 
 
 def table_8_4(p: VehicleParams, cal, n_modes: int = 2, gamma2: float = mpc.GAMMA2) -> dict:
@@ -113,7 +108,8 @@ def _rms(p, pz, cfg, levels, table, with_piezo):
     if table == "8.4":
         return _table_8_4(p, pz, cfg, 2, mpc.GAMMA2)["with piezo" if with_piezo else
                                                              "without piezo"]
-    return centralized.design_rms(p, _design(p, pz, cfg, levels, table, with_piezo))
+    margin = 1.0 + levels[1 if with_piezo else 0] if table == "8.3" else None
+    return designs.table_rms(p, pz, cfg, table, bool(with_piezo), margin)
 
 
 def compute(p: VehicleParams, quantity: tuple, cal) -> float:
@@ -131,11 +127,8 @@ def _table_8_4_gain(p: VehicleParams, cal, with_piezo: bool, n_modes: int = 2,
     return _gain(p, *study(cal), bool(with_piezo), n_modes, gamma2)
 
 
-@lru_cache(maxsize=None)
 def _gain(p, pz, cfg, with_piezo, n_modes, gamma2):
-    sysd = mpc.discrete_model(p, pz, cfg, mpc.TS, with_piezo, n_modes)
-    lmi = mpc.MixedLMI(sysd, gamma2)
-    return lmi, mpc.fixed_gain(lmi).F
+    return designs.mpc_gain(p, pz, cfg, bool(with_piezo), n_modes, gamma2)
 
 
 def mpc_gain(p: VehicleParams, cal, with_piezo: bool, n_modes: int = 2):

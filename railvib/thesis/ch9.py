@@ -23,7 +23,8 @@ from functools import lru_cache
 
 from .. import assess, model
 from ..params import VehicleParams
-from .printed import Quantity
+from ..controllers import decentralized as dc, mpc
+from . import designs
 from .printed.ch9 import PUBLISHED, STRATEGIES
 from .rerun import THESIS_ROUGHNESS, THESIS_SPEED_KMH, operating_point
 
@@ -40,15 +41,23 @@ def strategy_accelerations(p: VehicleParams, cal, strategy: str) -> dict:
     """RMS body accelerations (%g) of a strategy's closed loop."""
     if strategy == "passive":
         return assess.to_display(assess.rms(model.vehicle(p), p, model.ACC_OUTPUTS))
-    # the other chapters' loops, through the one evaluator of printed quantities
-    from .evaluate import evaluate
+    # the loops of chapters 7 and 8, built from the same designs they use
     if strategy in ("D_1", "D_2"):
-        k2 = "sky" if strategy == "D_1" else "rLQG"
-        return {out: evaluate(Quantity("ch7_rms", 3, k2, out), p, cal) for out in model.ACC_OUTPUTS}
+        r = dc.decentralized_rms(p, cal.k1_configuration(3), "sky" if strategy == "D_1" else "rLQG",
+                                 cal.k1_weights(3), cal.piezo())
+        return {out: r[out] for out in model.ACC_OUTPUTS}
     if strategy in _CENTRALIZED:
-        return {out: evaluate(Quantity("ch8_rms", _CENTRALIZED[strategy], True, out), p, cal)
-                for out in model.ACC_OUTPUTS}
+        table = _CENTRALIZED[strategy]
+        r = (designs.table_rms(p, cal.piezo(), cal.configuration(3), table, True,
+                               cal.hinf_margin(True) if table == "8.3" else None)
+             if table != "8.4" else _mpc_rms(p, cal))
+        return {out: r[out] for out in model.ACC_OUTPUTS}
     raise KeyError(f"unknown strategy {strategy!r}")
+
+
+def _mpc_rms(p: VehicleParams, cal) -> dict:
+    lmi, F = designs.mpc_gain(p, cal.piezo(), cal.configuration(3), True, 2, mpc.GAMMA2)
+    return mpc.sampled_rms(lmi, F, p)
 
 
 def improvement(p: VehicleParams, cal, strategy: str, output: str) -> float:

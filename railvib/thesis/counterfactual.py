@@ -26,8 +26,6 @@ Cached on disk with the scorecard (:mod:`railvib.thesis.cache`).
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 from ..params import VehicleParams, thesis_defaults
 from . import calibrations, ch6, errata
 from .evaluate import evaluate
@@ -89,29 +87,26 @@ def _e64(p, entries):
 _COMPUTE = {"E5.2": _e52, "E6.4": _e64}
 
 
-def values(p: VehicleParams | None = None, deps: dict | None = None,
+def values(entries, deps: dict, p: VehicleParams | None = None,
            progress: bool = False) -> dict:
     """``{reading: {candidate: {key: value or None}}}`` for every chosen reading
     and each of its candidates but the book's (tables' units).
 
     Parameters
     ----------
+    entries : list of Published
+        The printed entries (:func:`railvib.thesis.scorecard.published`).
+    deps : dict
+        ``{key: {constant: elasticity}}``: the scorecard's stored dependencies.
     p : VehicleParams, optional
         The thesis's by default.
-    deps : dict, optional
-        ``{key: {constant: elasticity}}`` (default the stored
-        dependencies of the scorecard).
     progress : bool
         Show a progress bar over the readings.
     """
-    from . import scorecard
-
     p = thesis_defaults() if p is None else p
-    deps = scorecard.stored_dependencies() if deps is None else deps
     missing = set(CHOSEN) - set(_COMPUTE)
     if missing:
         raise RuntimeError(f"chosen readings without a counterfactual: {sorted(missing)}")
-    entries = scorecard.published()
     readings = list(CHOSEN)
     if progress:
         from tqdm.auto import tqdm
@@ -119,18 +114,14 @@ def values(p: VehicleParams | None = None, deps: dict | None = None,
     return {rid: _COMPUTE[rid](p, concerned(entries, deps, rid)) for rid in readings}
 
 
-@lru_cache(maxsize=None)
-def _stored() -> dict:
+def stored_values(entries, deps: dict) -> dict:
+    """:func:`values` at the thesis's conditions, from the disk cache
+    (:mod:`railvib.thesis.cache`, keyed by the package's sources) when present."""
     from . import cache
 
     stored = cache.load("counterfactuals")
     if isinstance(stored, dict) and set(stored) == set(CHOSEN):
         return stored
-    out = values()
+    out = values(entries, deps)
     cache.store("counterfactuals", out)
     return out
-
-
-def stored_values() -> dict:
-    """:func:`values` at the thesis's conditions, from the disk cache when present."""
-    return _stored()

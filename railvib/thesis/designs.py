@@ -46,7 +46,8 @@ from . import calibrations
 from .printed.ch6 import LAG_ACTUATOR
 
 __all__ = ["Entry", "REGISTRY", "THESIS_DESIGNS", "register", "design", "designs",
-           "factories", "labels", "thesis_setup", "CONFIGURATION", "ACTUATOR_CORNER"]
+           "factories", "labels", "thesis_setup", "CONFIGURATION", "ACTUATOR_CORNER",
+           "TABLE_DESIGNS", "table_design", "table_rms", "mpc_gain"]
 
 #: Corner (rad/s) of the thesis's real suspension actuator as a first-order
 #: lag: the corner with which chapter 6 reproduces the "with real act." rows
@@ -121,16 +122,73 @@ def _k1(kind: str | None):
     return make
 
 
+#: The centralized designs of Tables 8.1-8.3 by table (section 8.3-8.4).
+TABLE_DESIGNS = ("8.1", "8.2", "8.3")
+
+
+def table_design(p: VehicleParams, piezo, configuration, table: str, with_piezo: bool,
+                 hinf_margin: float | None = None) -> Design:
+    """The centralized design behind a row of Table 8.1, 8.2 or 8.3.
+
+    Parameters
+    ----------
+    p : VehicleParams
+    piezo, configuration
+        The piezo constants and configuration (chapter 8: configuration 3).
+    table : str
+        ``"8.1"`` (H2, constant weights (8.16)-(8.21)), ``"8.2"`` (H2, the
+        text's dynamic input weights) or ``"8.3"`` (H-infinity, the caption's
+        weights of Fig. 8.17, central controller).
+    with_piezo : bool
+        The rows with the stack voltages as inputs.
+    hinf_margin : float, optional
+        gamma / gamma_opt of Table 8.3 (default: the calibrated level of the
+        row, :meth:`railvib.thesis.calibrations.Calibration.hinf_margin`).
+
+    Returns
+    -------
+    Design
+        Cached on its arguments (chapter 8, chapter 9 and the registry share it).
+    """
+    if table == "8.3" and hinf_margin is None:
+        hinf_margin = calibrations.thesis().hinf_margin(bool(with_piezo))
+    return _table_design(p, piezo, configuration, str(table), bool(with_piezo),
+                         None if table != "8.3" else float(hinf_margin))
+
+
+@lru_cache(maxsize=None)
+def _table_design(p, pz, cfg, table, with_piezo, margin):
+    if table == "8.1":
+        return cz.h2_design(p, cz.constant_weights(p), with_piezo, pz, cfg)
+    if table == "8.2":
+        return cz.h2_design(p, cz.dynamic_weights(p), with_piezo, pz, cfg)
+    if table == "8.3":
+        return cz.hinf_design(p, cz.hinf_weights(p), with_piezo, pz, cfg, margin=margin)
+    raise KeyError(f"unknown chapter-8 design table {table!r}; the tables are {TABLE_DESIGNS}")
+
+
+@lru_cache(maxsize=None)
+def table_rms(p: VehicleParams, piezo, configuration, table: str, with_piezo: bool,
+              hinf_margin: float | None = None) -> dict:
+    """RMS (tables' units) of :func:`table_design`'s closed loop under the
+    thesis track (:func:`railvib.controllers.centralized.design_rms`); cached."""
+    return cz.design_rms(p, table_design(p, piezo, configuration, table, with_piezo, hinf_margin))
+
+
+@lru_cache(maxsize=None)
+def mpc_gain(p: VehicleParams, piezo, configuration, with_piezo: bool = True, n_modes: int = 2,
+             gamma2: float = mpc.GAMMA2) -> tuple:
+    """``(lmi, F)``: the mixed H2/H-infinity LMI of section 8.5 on the sampled
+    model (sample time :data:`railvib.controllers.mpc.TS`) and its fixed
+    state-feedback gain (one LMI solve, cached): Table 8.4's loop."""
+    sysd = mpc.discrete_model(p, piezo, configuration, mpc.TS, bool(with_piezo), n_modes)
+    lmi = mpc.MixedLMI(sysd, gamma2)
+    return lmi, mpc.fixed_gain(lmi).F
+
+
 def _centralized(table: str):
     def make(setup: Setup) -> Design:
-        p, pz, cfg = setup.vehicle, setup.piezo, setup.configuration
-        if table == "8.1":
-            d = cz.h2_design(p, cz.constant_weights(p), True, pz, cfg)
-        elif table == "8.2":
-            d = cz.h2_design(p, cz.dynamic_weights(p), True, pz, cfg)
-        else:
-            d = cz.hinf_design(p, cz.hinf_weights(p), True, pz, cfg)
-        return d
+        return table_design(setup.vehicle, setup.piezo, setup.configuration, table, True)
     return make
 
 

@@ -315,7 +315,7 @@ def _rows(p, cal, deps, counter=None) -> list[dict]:
             "echo_of": e.echo, "derived": e.derived,
             "counted": klass == "prediction",
         })
-    causes.attach(rows)
+    causes.attach(rows, causes.outputs_of(allp))
     return rows
 
 
@@ -329,8 +329,9 @@ def _thesis_rows() -> tuple:
     stored = cache.load("scorecard-rows")
     if isinstance(stored, list) and len(stored) == len(published()):
         return tuple(stored)
-    rows = _rows(thesis_defaults(), calibrations.thesis(), stored_dependencies(),
-                 counterfactual.stored_values())
+    deps = stored_dependencies()
+    rows = _rows(thesis_defaults(), calibrations.thesis(), deps,
+                 counterfactual.stored_values(published(), deps))
     cache.store("scorecard-rows", rows)
     return tuple(rows)
 
