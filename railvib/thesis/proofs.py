@@ -25,7 +25,7 @@ from .printed import ch7 as printed_ch7
 
 __all__ = ["PROOFS", "e71_locus", "e78_property", "run"]
 
-#: The two candidates of reading E7.1: the regulator weights of (7.18) without
+#: The two candidates of reading E7.1, the regulator weights of (7.18) without
 #: and with the voltage feedthrough D_12 of (7.3)
 #: (:func:`railvib.controllers.structural_damping.structural_damping_design`).
 E71_CANDIDATES = ("state_only", "exact")

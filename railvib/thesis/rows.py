@@ -22,7 +22,7 @@ def tier(row: dict) -> str:
     return "ok-chosen" if row["rests_on"] else "ok-forced"
 
 
-#: The tiers of :func:`tier`: three for the predictions, then the other classes.
+#: The tiers of :func:`tier`, three for the predictions and then the other classes.
 TIERS = ("ok-forced", "ok-chosen", "miss") + tuple(c for c in ("reprint", "echo", "derived",
                                                                "erratum", "fitted"))
 
@@ -39,11 +39,11 @@ def select(rows: list[dict], chapters=None, status=None, tiers=None, classes=Non
 
 
 def over_allowance(row: dict) -> float:
-    """|deviation| / allowed: above 1 the entry misses."""
+    """The absolute deviation over the allowed deviation (above 1 the entry misses)."""
     return abs(row["deviation"]) / row["allowed"] if row["allowed"] else float("inf")
 
 
-#: Sort keys of the command line: name -> key function (thesis order is the rows' own).
+#: The command line's sort keys, each name with its key function (None keeps thesis order).
 SORTS = {"thesis": None, "deviation": lambda r: -abs(r["relative"] or 0.0),
          "over-allowance": lambda r: -over_allowance(r)}
 
