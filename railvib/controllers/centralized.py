@@ -54,9 +54,12 @@ different, less accurate controller (its left acceleration differs by about
 2 %; with halved V it even destabilises the loop), so it serves only as a
 cross-check on a scaled plant. :func:`hinf_gamma_opt` finds the optimal level by
 bisection on the Riccati existence conditions (Zhou, Doyle & Glover);
-:func:`hinf_synthesis` returns slycot ``sb10fd``'s central controller 1 %
-above it, checked by its closed-loop norm (``control.hinfsyn`` is not used:
-the level it returns is wrong on some plants). :func:`hinf_lmi` is the LMI
+:func:`hinf_synthesis` builds the central controller 1 % above it from the
+same accurate Riccati solutions (Zhou, Doyle & Glover's formulas), checked by
+its closed-loop norm; slycot's ``sb10fd`` is only a fallback (D11 != 0, or
+no Riccati solution at that level) and a cross-check in the tests
+(``control.hinfsyn`` is not used: the level it returns is wrong on some
+plants). :func:`hinf_lmi` is the LMI
 route of the thesis (Scherer, Gahinet & Chilali's change of variables, one
 LMI solved by Clarabel, the controller rebuilt explicitly and checked the
 same way); it accepts unstable plants that are stabilizable and
@@ -791,10 +794,15 @@ def hinf_synthesis(P: control.StateSpace, nmeas: int, ncon: int, margin: float =
     r"""Suboptimal central H-infinity controller, ``u = K y``.
 
     The optimal level comes from the Riccati existence conditions
-    (:func:`hinf_gamma_opt`); the controller is the central one of slycot
-    ``sb10fd`` at :math:`\gamma = \text{margin}\cdot\gamma_{opt}` (right at
-    the optimum the central controller is singular; a margin of 1 %, as
-    MATLAB's default gamma tolerance, gives a well-conditioned loop).
+    (:func:`hinf_gamma_opt`); the controller is the central one at
+    :math:`\gamma = \text{margin}\cdot\gamma_{opt}`, built from the
+    Riccati solutions :math:`X_\infty, Y_\infty` of the normalized plant
+    (Zhou, Doyle & Glover 1996, ch. 17) and returned in the original units
+    with a loop shift for D22 (right at the optimum the central controller is
+    singular; a margin of 1 %, as MATLAB's default gamma tolerance, gives a
+    well-conditioned loop). Only where those formulas give no controller
+    (D11 != 0, or no stabilising Riccati solution at gamma) is the central
+    controller taken from slycot's ``sb10fd``.
 
     Parameters
     ----------
@@ -826,9 +834,10 @@ def hinf_synthesis(P: control.StateSpace, nmeas: int, ncon: int, margin: float =
     ValueError
         As :func:`hinf_gamma_opt`; ``margin <= 1``.
     ArithmeticError
-        sb10fd fails at gamma, or its controller does not stabilise the plant
-        or exceeds gamma by more than ``HINF_NORM_RTOL`` (the message gives
-        the numbers).
+        Neither route gives a central controller at gamma (sb10fd fails
+        too), or the controller does not stabilise the plant or exceeds
+        gamma by more than ``HINF_NORM_RTOL`` (the message gives the
+        numbers).
 
     See Also
     --------
@@ -842,10 +851,13 @@ def hinf_synthesis(P: control.StateSpace, nmeas: int, ncon: int, margin: float =
 
         \|F_l(P, K)\|_\infty \le \gamma\,(1 + 10^{-6})
 
-    by ``ab13dd`` (:func:`railvib.norms.hinf_norm`). For sb10fd the controls
-    and measurements are scaled to unit D12 columns / D21 rows and the
-    states balanced by ``scipy.linalg.matrix_balance`` (gamma and the central
-    controller are invariant). ``control.hinfsyn`` is not used: the level it
+    by ``ab13dd`` (:func:`railvib.norms.hinf_norm`). The controls and
+    measurements are scaled to unit D12 columns / D21 rows and the states
+    balanced by ``scipy.linalg.matrix_balance`` before either route (gamma
+    and the central controller are invariant). The Riccati route comes first
+    because sb10fd's controller carries round-off that the chapter-8 RMS
+    values show (``tests/test_roundoff.py``; ``tests/test_centralized.py``
+    compares the two routes). ``control.hinfsyn`` is not used: the level it
     returns is wrong on some plants, and it is slower.
     """
     if not (math.isfinite(margin) and margin > 1):

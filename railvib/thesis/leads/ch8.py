@@ -129,8 +129,10 @@ def hinf_rms(p: VehicleParams, cal, with_piezo: bool, margin: float = 1.01,
     False) or ``C_2``, with the controller at ``margin`` times the optimal
     level gamma_opt of the Riccati bisection.
 
-    ``route="central"``: the central controller (slycot ``sb10fd``, what the
-    scorecard uses); ``"lmi"``: the LMI controller at the same level
+    ``route="central"``: the central controller
+    (:func:`railvib.controllers.centralized.hinf_synthesis`, from the
+    Riccati solutions; what the scorecard uses); ``"lmi"``: the LMI
+    controller at the same level
     (:func:`railvib.controllers.centralized.hinf_lmi_design`, one LMI solve,
     cached for the session only). Both are checked by their closed-loop
     H-infinity norm against the level; ``ArithmeticError`` if that fails.
