@@ -137,8 +137,13 @@ def simulate(sys, p: VehicleParams, limits: dict | None, duration: float,
         Sample interval (s) of the ZOH discretisation and of the track.
     seed : int
         Seed of :func:`railvib.track.random_track`.
+    settle : float
+        Start-up time (s) simulated before the kept record and discarded.
     outputs : sequence of str, optional
         Outputs returned (default: all, including the commands).
+    chunk : int
+        Samples per block of the track-input product (bounds the memory used
+        for long records).
 
     Returns
     -------

@@ -320,6 +320,8 @@ def actuator_as_printed(
     area : float, optional
         The single area ``A`` of (5.13) [m^2]; the thesis does not say which
         Table B.1 area it is, so the bore area ``a_b`` is used if omitted.
+    name : str
+        System name (used by :func:`control.interconnect`).
 
     Returns
     -------

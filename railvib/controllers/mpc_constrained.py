@@ -814,6 +814,8 @@ def offline_ellipsoids(clmi: ConstrainedLMI, direction, scales,
         largest down (E_1 the outermost).
     interpolate : bool
         Passed to :class:`OfflineMPC`.
+    progress : bool
+        Print one line per ellipsoid solved or scale skipped.
 
     Returns
     -------
