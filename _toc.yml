@@ -35,4 +35,5 @@ parts:
           - file: chapters/api/studies
           - file: chapters/api/thesis_printed
           - file: chapters/api/thesis_record
+          - file: chapters/api/thesis_evidence
           - file: chapters/api/thesis_chapters
