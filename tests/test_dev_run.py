@@ -75,8 +75,8 @@ def test_bad_values_are_refused_in_the_knobs_unit(dev, capsys, tmp_path):
     assert "speed_kmh = -5.0" in err and "km/h" in err and "m/s" not in err
     err = rejected_value(dev, capsys, tmp_path, "6", "-p", "n_modes", "0")
     assert "n_modes = 0 is outside 1-20" in err
-    err = rejected_value(dev, capsys, tmp_path, "8", "-p", "hinf_margin", "0.9")
-    assert "hinf_margin = 0.9" in err
+    err = rejected_value(dev, capsys, tmp_path, "8", "-p", "hinf_level_factor", "-0.5")
+    assert "hinf_level_factor = -0.5" in err
     # several bad knobs are named together
     err = rejected_value(dev, capsys, tmp_path, "4", "-p", "track_roughness", "0",
                          "-p", "bending_damping", "1.5")

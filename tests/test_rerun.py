@@ -43,7 +43,7 @@ BAD_VALUES = {"speed_kmh": -5.0, "track_roughness": 0.0, "n_modes": 0, "seed": -
               "element_length": 30.0, "fixed_sensor": -1.0, "search_step": 0.0,
               "skyhook_cb": -1.0, "skyhook_c1": float("nan"), "lqg_q1": 0.0, "lqg_q2": -1.0,
               "lag_corner": 0.0, "figure_configuration": 5, "voltage_limit": 0.0, "k_u1": 0.0,
-              "k_u2": -1.0, "hinf_margin": 1.0, "mpc_gamma2": 0.0, "n_draws": 0,
+              "k_u2": -1.0, "hinf_level_factor": 0.0, "mpc_gamma2": 0.0, "n_draws": 0,
               "backend": "gpu", "bandwidth_factor": 0.5}
 
 

@@ -175,7 +175,7 @@ _THESIS = thesis_defaults()
 def your_run(*, speed_kmh: float = 198.0, track_roughness: float = _THESIS.track_roughness,
              k_u1: float = centralized.H2_DYNAMIC_TEXT["k_u1"],
              k_u2: float = centralized.H2_DYNAMIC_TEXT["k_u2"],
-             hinf_margin: float = 1.01, mpc_gamma2: float = mpc.GAMMA2):
+             hinf_level_factor: float = 1.0, mpc_gamma2: float = mpc.GAMMA2):
     """Chapter 8's main numbers at the reader's knobs (``rerun`` contract).
 
     Every controller is redesigned on the vehicle at ``speed_kmh`` and
@@ -186,8 +186,10 @@ def your_run(*, speed_kmh: float = 198.0, track_roughness: float = _THESIS.track
     * ``"H2 const."``, ``"H2 dyn."``: the H2 designs of Tables 8.1-8.2 with
       the piezo inputs, the dynamic one with gains ``k_u1``, ``k_u2`` (8.26)-(8.27);
     * ``"Hinf C_1"``, ``"Hinf C_2"``: the central H-infinity controllers of
-      Table 8.3 at ``hinf_margin`` times the optimal level (Riccati route;
-      the LMI route is too slow for a rerun);
+      Table 8.3 with each row's excess of the level over the optimal one,
+      gamma / gamma_opt - 1, at ``hinf_level_factor`` times the calibrated
+      excess of that row (1: Table 8.3's calibrated levels, record E8.6;
+      Riccati route, the LMI route is too slow for a rerun);
     * ``"MPC"``: the sampled loop of Table 8.4 with the piezo inputs, with the
       central state-feedback gain at ``mpc_gamma2`` (:func:`mpc.central_gain`,
       the Riccati limit of the LMI's gain, module doc of :mod:`railvib.controllers.mpc`)
@@ -199,11 +201,11 @@ def your_run(*, speed_kmh: float = 198.0, track_roughness: float = _THESIS.track
     knobs.
     """
     return _your_run(float(speed_kmh), float(track_roughness), float(k_u1), float(k_u2),
-                     float(hinf_margin), float(mpc_gamma2)).copy()
+                     float(hinf_level_factor), float(mpc_gamma2)).copy()
 
 
 @lru_cache(maxsize=None)
-def _your_run(speed_kmh, track_roughness, k_u1, k_u2, hinf_margin, mpc_gamma2):
+def _your_run(speed_kmh, track_roughness, k_u1, k_u2, hinf_level_factor, mpc_gamma2):
     import pandas as pd
 
     from .calibrations import thesis as thesis_calibration
@@ -218,8 +220,8 @@ def _your_run(speed_kmh, track_roughness, k_u1, k_u2, hinf_margin, mpc_gamma2):
         elif kind == "h2 dyn":
             r = _h2_dynamic_rms(p, pz, cfg, on, k_u1, k_u2)
         elif kind == "hinf":
-            r = centralized.design_rms(p, centralized.hinf_design(
-                p, centralized.hinf_weights(p), on, pz, cfg, margin=hinf_margin))
+            margin = 1.0 + hinf_level_factor * (cal.hinf_margin(on) - 1.0)
+            r = designs.table_rms(p, pz, cfg, "8.3", on, margin)
         else:
             sysd = mpc.discrete_model(p, pz, cfg, mpc.TS, on)
             F, _ = mpc.central_gain(sysd, mpc_gamma2)

@@ -180,9 +180,10 @@ KNOBS: dict[str, Knob] = {
                              "thesis's is 1000 V)"),
     "k_u1": _weight(),
     "k_u2": _weight(),
-    "hinf_margin": _ranged("", 1.0, 10.0, "the design level over the optimal one: above it, "
-                           "and close enough for the design to be an H-infinity one",
-                           low_open=True),
+    "hinf_level_factor": _ranged("", 0.0, 50.0, "the H-infinity levels' excess over the "
+                                 "optimal one, as a multiple of Table 8.3's calibrated excess: "
+                                 "positive (a level above the optimum), and small enough for "
+                                 "the design to stay an H-infinity one", low_open=True),
     "mpc_gamma2": _weight(),
     "n_draws": _ranged("", 1, 2000, "Monte Carlo vehicles per controller; the chapter's time "
                        "budget is set for the default", integer=True),
