@@ -130,3 +130,15 @@ def test_leads_reproduce_the_entries_they_explain(rows, cal):
         key = r["duplicate_of"] or r["identical_to"] or r["key"]     # a reprint: its first printing
         value = middle if r["cause"]["record"] == "E8.8" else under[key]
         assert abs(value / r["thesis"] - 1) < 0.025, (r["key"], value)
+
+
+def test_counterfactual_verdicts_are_far_from_their_boundary(rows):
+    """A verdict under another candidate must not hang on round-off: every
+    counterfactual value is at least a ten-thousandth of its allowance away from
+    the edge of that allowance (the round-off test moves values by far less)."""
+    from railvib.thesis.rows import allowed_at
+    closest = min(abs(abs(v - r["thesis"]) - allowed_at(r, v)) / allowed_at(r, v)
+                  for r in rows if r["status"] == "ok"
+                  for alts in r["counterfactual"].values() for v in alts.values()
+                  if v is not None)
+    assert closest > 1e-4

@@ -322,9 +322,7 @@ def _rows(p, cal, deps, counter=None) -> list[dict]:
 @lru_cache(maxsize=None)
 def _thesis_rows() -> tuple:
     """The rows at the thesis's conditions; cached on disk (:mod:`railvib.thesis.cache`)."""
-    from . import cache
-
-    from . import counterfactual
+    from . import cache, counterfactual
 
     stored = cache.load("scorecard-rows")
     if isinstance(stored, list) and len(stored) == len(published()):
