@@ -37,3 +37,4 @@ parts:
           - file: chapters/api/thesis_record
           - file: chapters/api/thesis_evidence
           - file: chapters/api/thesis_chapters
+          - file: chapters/api/app

@@ -1,19 +1,27 @@
 """``python -m railvib scorecard``: the command line, light enough to start at once.
 
-The scorecard rows at the thesis's conditions are cached on disk
-(:mod:`railvib.thesis.cache`); this module reads them and formats them with
-the standard library only, so that a table or headline prints without
+The job of this module is the scorecard's command: its options, the
+selection, sorting and format of the rows, and the messages of an empty
+selection. The rows themselves belong to the thesis layer: at the thesis's
+conditions they are cached on disk (:mod:`railvib.thesis.cache`); this
+module reads them and formats them with :mod:`railvib.thesis.rows`
+(standard library only), so that a table or headline prints without
 importing the models. Only on a cache miss (first run after a code change)
 or ``--update-dependencies`` does it import :mod:`railvib.thesis.scorecard`
 and compute.
+
+See Also
+--------
+railvib.app.main : the dispatcher of ``python -m railvib COMMAND``.
+railvib.thesis.scorecard : the entries, their statuses and the headline.
 """
 
 from __future__ import annotations
 
 import json
 
-from . import cache
-from .rows import (CLASSES, SORTS, TIERS, format_headline, format_summary, format_table,
+from ..thesis import cache
+from ..thesis.rows import (CLASSES, SORTS, TIERS, format_headline, format_summary, format_table,
                    headline, select, sort)
 
 __all__ = ["main"]
@@ -27,12 +35,24 @@ def _all_rows() -> list[dict]:
     print("scorecard: no stored result for this version of the code: fitting the calibrated "
           "constants and recomputing every entry (about half a minute)...", file=sys.stderr,
           flush=True)
-    from . import scorecard
+    from ..thesis import scorecard
 
     return scorecard.entries()
 
 
 def main(argv=None) -> int:
+    """``python -m railvib scorecard``: print the selected rows; exit status 0.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The options (``--help`` lists them); ``sys.argv[1:]`` by default.
+
+    Returns
+    -------
+    int
+        The exit status (argparse exits with 2 on a bad option).
+    """
     import argparse
     parser = argparse.ArgumentParser(prog="python -m railvib scorecard",
                                      description="Every printed number of the thesis that "
@@ -76,7 +96,7 @@ def main(argv=None) -> int:
             for name, v in (("chapter", chapters), ("status", status)) if v)
 
     if args.update_dependencies:
-        from . import scorecard
+        from ..thesis import scorecard
 
         scorecard.write_dependencies(scorecard.dependencies(progress=True))
         print(f"wrote {scorecard.DEPENDENCIES_FILE}")
