@@ -59,7 +59,7 @@ def main(argv=None) -> None:
     ap.add_argument("--quick", action="store_true", help="time the main case only")
     a = ap.parse_args(argv)
     sys.path.insert(0, str(ROOT))
-    from railvib.thesis.benchmark import DEFAULT_DRAWS
+    from railvib.app.run import DEFAULT_DRAWS
     draws = DEFAULT_DRAWS if a.draws is None else a.draws
     mine = ["--controller", str(CONTROLLER), "--draws", str(draws)]
     print(f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} (1 min), "

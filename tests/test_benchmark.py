@@ -20,7 +20,7 @@ from railvib.controllers.design import Design, passive
 from railvib.params import thesis_defaults
 from railvib.setup import Setup
 from railvib.studies import benchmark as study
-from railvib.thesis import benchmark
+from railvib.app import benchmark
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"

@@ -385,8 +385,11 @@ def test_no_chapter_module_imports_another():
     assert not bad, bad
 
 
-def test_benchmark_and_explorer_import_no_chapter_module():
-    """The benchmark (a product feature) and the explorer depend on the registry
-    and the printed data, not on how a chapter computes its tables."""
-    for name in ("benchmark.py", "explore.py"):
-        assert _chapter_imports(PACKAGE / "thesis" / name) == [], name
+def test_application_and_explorer_import_no_chapter_module():
+    """The application (the benchmark, the command line) and the explorer depend
+    on the registry and the printed data, not on how a chapter computes its tables."""
+    files = sorted((PACKAGE / "app").glob("*.py")) + [PACKAGE / "thesis" / "explore.py"]
+    assert {f.stem for f in files} >= {"files", "run", "tables", "report", "benchmark_cli",
+                                       "explore"}
+    for f in files:
+        assert _chapter_imports(f) == [], f.name

@@ -4,7 +4,7 @@ The job of this module is the entry point: :data:`HELP` (what
 ``python -m railvib --help`` prints) and :func:`main`, which passes the
 options to the command's own ``main``. The scorecard's command line
 (:mod:`railvib.app.scorecard_cli`) is light and imported at once; the
-benchmark's (:mod:`railvib.thesis.benchmark`, for now) imports the models, and is
+benchmark's (:mod:`railvib.app.benchmark_cli`) imports the models, and is
 imported only when it runs, after the BLAS thread settings are made.
 ``railvib/__main__.py`` (``python -m railvib`` and the ``railvib`` script)
 calls :func:`main`.
@@ -24,7 +24,7 @@ def _benchmark(argv) -> int:
     if "numpy" not in sys.modules:
         for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
             os.environ.setdefault(var, "1")
-    from ..thesis.benchmark import main
+    from .benchmark_cli import main
     return main(argv)
 
 

@@ -1,0 +1,68 @@
+"""``python -m railvib benchmark``: your controller, your vehicle, beside the thesis's.
+
+The benchmark puts every design of the thesis's registry
+(:mod:`railvib.thesis.designs`) and the user's controllers through one set
+of studies (:mod:`railvib.studies.benchmark`) on the thesis's vehicle or the
+user's, and reports them as a table, as JSON or as an HTML page.
+
+This module is its specification and its one-import face (``from
+railvib.app import benchmark``, as the book's benchmark page does): it
+defines nothing, and re-exports the public names of the modules of
+:mod:`railvib.app` that hold the benchmark, one job each:
+
+* :mod:`railvib.app.files`: the vehicle and controller files, read and
+  checked (:func:`~railvib.app.files.read_vehicle`,
+  :func:`~railvib.app.files.load_controller`,
+  :class:`~railvib.app.files.BenchmarkInputError`); their formats are given
+  there;
+* :mod:`railvib.app.run`: the run (:func:`~railvib.app.run.prepare`,
+  :func:`~railvib.app.run.run`) and its JSON document
+  (:func:`~railvib.app.run.document`);
+* :mod:`railvib.app.tables`: the run as text
+  (:func:`~railvib.app.tables.tables`), and what the benchmark measures on a
+  setup (:func:`~railvib.app.tables.specification`,
+  :func:`~railvib.app.tables.signal_table`);
+* :mod:`railvib.app.report`: the figures and the HTML report
+  (:func:`~railvib.app.report.write`);
+* :mod:`railvib.app.benchmark_cli`: the command line
+  (:func:`~railvib.app.benchmark_cli.main`).
+
+Each imports only the ones above it in this list.
+
+Specification
+-------------
+* **Vehicle**: :class:`railvib.params.VehicleParams`, the thesis's by
+  default, any of its fields set by a vehicle file. The study is the
+  thesis's (:func:`railvib.app.run.setup_for`): piezo configuration 3
+  placed from the body's own mode shapes, two bending modes, ideal
+  actuators, the limits of :class:`railvib.setup.Limits`; the thesis's
+  designs are made anew for the vehicle.
+* **Track**: the random track of the thesis at the vehicle's ``speed`` and
+  ``track_roughness``, the rear wheelset seeing the front one's input
+  ``bogie_spacing / speed`` later.
+* **Controller**: a controller file (:mod:`railvib.app.files`), or the
+  registry's designs.
+* **Measures**: those of :mod:`railvib.studies.benchmark`; the Monte Carlo
+  closes the suspension forces behind the lag of
+  :func:`railvib.app.run.robustness_setup` and draws the vehicles within
+  :func:`railvib.app.run.ranges_for`. Designs are ranked by the EN 12299
+  mean comfort at the body's centre.
+
+Both files are read and checked before anything is computed; every refusal
+is a :class:`~railvib.app.files.BenchmarkInputError` whose message starts
+with the file and, where one is to blame, the line (``my_vehicle.toml, line
+3: ...``), and the command then exits with status 2 having written nothing.
+"""
+
+from .benchmark_cli import main
+from .files import VEHICLE_FIELDS, BenchmarkInputError, load_controller, read_vehicle
+from .report import figures, monte_carlo_figure, psd_figure, speed_figure, write
+from .run import (DEFAULT_DRAWS, Benchmark, Inputs, document, prepare, ranges_for, robustness_setup,
+                  run, setup_for)
+from .tables import conditions, format_rows, rows, signal_table, specification, table_parts, tables
+
+__all__ = ["BenchmarkInputError", "VEHICLE_FIELDS", "DEFAULT_DRAWS", "read_vehicle",
+           "load_controller", "setup_for", "robustness_setup", "ranges_for", "Inputs",
+           "prepare", "Benchmark", "run", "document", "conditions", "rows", "format_rows",
+           "table_parts", "tables", "signal_table", "specification", "psd_figure", "speed_figure",
+           "monte_carlo_figure", "figures", "write", "main"]

@@ -1,0 +1,251 @@
+"""The benchmark's run: the inputs checked together, every design assessed, the JSON document.
+
+The job of this module is the computation of ``python -m railvib benchmark``
+and its record: :func:`prepare` reads and checks every input before anything
+is computed (the files through :mod:`railvib.app.files`, the names against
+the thesis's registry, :mod:`railvib.thesis.designs`); :func:`run` makes the
+registry's designs for the vehicle and puts every design through the studies
+of :mod:`railvib.studies.benchmark`; :func:`document` is the run as JSON,
+every value in SI units. The study is the thesis's (:func:`setup_for`,
+:func:`robustness_setup`, :func:`ranges_for`); what the thesis fixes is
+imported from :mod:`railvib.thesis.designs`, nothing is defined here.
+
+See Also
+--------
+railvib.app.tables : the run as text.
+railvib.app.report : the run as figures and an HTML page.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import sys
+from dataclasses import dataclass, field
+
+from .. import __version__, robustness
+from ..params import VehicleParams, thesis_defaults
+from ..setup import Setup
+from ..studies import benchmark as study
+from ..thesis import designs as registry
+from .files import BenchmarkInputError, load_controller, read_vehicle
+
+__all__ = ["DEFAULT_DRAWS", "setup_for", "robustness_setup", "ranges_for", "Inputs", "prepare",
+           "Benchmark", "run", "document"]
+
+
+#: Monte Carlo vehicles per design by default (small enough that one user
+#: controller goes through the whole command, beside the thesis's designs,
+#: within the budget measured by benchmarks/bench_benchmark.py).
+DEFAULT_DRAWS = 200
+
+
+def setup_for(vehicle: VehicleParams | None = None) -> Setup:
+    """The thesis's study on ``vehicle`` (:func:`railvib.thesis.designs.thesis_setup`:
+    configuration 3, its piezo elements placed from the body's own mode
+    shapes when the body length is not the thesis's, two bending modes,
+    ideal actuators, the limits of :class:`railvib.setup.Limits`).
+
+    Raises
+    ------
+    BenchmarkInputError
+        When the body's mode shapes do not give the configuration's positions.
+    """
+    try:
+        return registry.thesis_setup(vehicle)
+    except ValueError as exc:
+        raise BenchmarkInputError(f"the vehicle's piezo elements cannot be placed: {exc}") \
+            from None
+
+
+def robustness_setup(setup: Setup) -> Setup:
+    """The Monte Carlo's setup: ``setup`` with the suspension forces behind
+    the first-order lag of chapter 10 (corner
+    :data:`railvib.thesis.designs.ACTUATOR_CORNER`, rad/s)."""
+    return setup.at(actuator="lag", lag_corner=registry.ACTUATOR_CORNER)
+
+
+def ranges_for(vehicle: VehicleParams) -> robustness.Ranges:
+    """Perturbation ranges of the Monte Carlo for ``vehicle``: those of
+    :class:`railvib.robustness.Ranges`, whose body-mass bounds are factors on
+    the vehicle's own mass (empty to crush-laden), so any vehicle is drawn
+    around itself."""
+    return robustness.Ranges()
+
+
+@dataclass(frozen=True)
+class Inputs:
+    """The checked inputs of one run: the vehicle (and its file), the setup,
+    the registry's design names and the user's designs with their files."""
+
+    vehicle: VehicleParams
+    setup: Setup
+    names: tuple
+    user: dict = field(default_factory=dict)
+    vehicle_file: str | None = None
+    controller_files: dict = field(default_factory=dict)
+
+
+def _names(selection) -> tuple:
+    if selection is None:
+        return tuple(registry.REGISTRY)
+    if isinstance(selection, str):
+        selection = [s.strip() for s in selection.split(",") if s.strip()]
+        if selection == ["none"]:
+            return ()
+        if selection == ["all"]:
+            return tuple(registry.REGISTRY)
+    bad = [n for n in selection if n not in registry.REGISTRY]
+    if bad:
+        hints = "; ".join(f"{n!r}" + (f" (did you mean {', '.join(h)}?)" if (
+            h := difflib.get_close_matches(n, list(registry.REGISTRY), 3)) else "") for n in bad)
+        raise BenchmarkInputError(f"--designs: no design {hints} in the thesis's registry; "
+                                  f"it has {', '.join(registry.REGISTRY)} (or 'none')")
+    return tuple(dict.fromkeys(selection))
+
+
+def prepare(vehicle_file=None, controller_files=(), names=None) -> Inputs:
+    """Read and check every input before anything is computed.
+
+    Parameters
+    ----------
+    vehicle_file : str or pathlib.Path, optional
+        TOML vehicle file (:func:`railvib.app.files.read_vehicle`);
+        the thesis's vehicle without one.
+    controller_files : sequence of str or pathlib.Path
+        Controller files (:func:`railvib.app.files.load_controller`),
+        each called with the setup of the vehicle.
+    names : str or sequence of str, optional
+        The registry's designs to assess: all by default (or ``"all"``), a
+        comma-separated string or a sequence of names, ``"none"`` for none.
+
+    Raises
+    ------
+    BenchmarkInputError
+        A refused file (file and line in the message), an unknown design
+        name, or two designs of one name.
+    """
+    vehicle = read_vehicle(vehicle_file) if vehicle_file else thesis_defaults()
+    setup = setup_for(vehicle)
+    chosen = _names(names)
+    user, files = {}, {}
+    for f in controller_files:
+        d = load_controller(f, setup)
+        clash = None
+        if d.name in chosen:
+            clash = "a design of the thesis's registry (leave it out with --designs)"
+        elif d.name in user:
+            clash = f"the controller of {files[d.name]}"
+        if clash:
+            raise BenchmarkInputError(f"{f}: the controller's name {d.name!r} is taken by "
+                                      f"{clash}; give it another name")
+        user[d.name], files[d.name] = d, str(f)
+    return Inputs(vehicle, setup, chosen, user, str(vehicle_file) if vehicle_file else None,
+                  files)
+
+
+@dataclass
+class Benchmark:
+    """A finished run: its inputs, options and ``{name: Assessment}``
+    (registry designs first, then the user's); ``failed`` holds
+    ``{name: message}`` for registry designs that could not be made for
+    the vehicle, ``labels`` ``{name: label}`` of the registry's designs."""
+
+    inputs: Inputs
+    draws: int
+    seed: int
+    robustness_setup: Setup
+    ranges: robustness.Ranges
+    results: dict
+    failed: dict
+    labels: dict = field(default_factory=dict)
+
+    @property
+    def ranking(self) -> list:
+        """Names from the best to the worst (:func:`railvib.studies.benchmark.rank`)."""
+        return study.rank(self.results)
+
+
+def run(inputs: Inputs, draws: int = DEFAULT_DRAWS, seed: int = 0,
+        backend: str = "sequential", progress: bool = False) -> Benchmark:
+    """Make the registry's designs for the vehicle and assess every design.
+
+    Parameters
+    ----------
+    inputs : Inputs
+        From :func:`prepare`.
+    draws, seed : int
+        Monte Carlo vehicles per design (0: none) and their seed.
+    backend : str
+        Joblib backend of the Monte Carlo; it does not change the numbers.
+    progress : bool
+        Show a progress bar (tqdm, on standard error).
+    """
+    setup = inputs.setup
+    rob = robustness_setup(setup)
+    ranges = ranges_for(inputs.vehicle)
+    per = study.steps(draws=draws)
+    total = len(inputs.names) * (per + 1) + len(inputs.user) * per
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=total, desc="benchmark", unit="step", file=sys.stderr,
+                   dynamic_ncols=True)
+
+    def tick(name, step):
+        if bar is not None:
+            bar.set_postfix_str(f"{name}: {step}", refresh=False)
+            bar.update(1)
+
+    made, failed = {}, {}
+    for name in inputs.names:
+        try:
+            made[name] = registry.design(name, setup)
+        except Exception as exc:        # a design that cannot be made for this vehicle
+            failed[name] = f"{type(exc).__name__}: {exc}"
+            if bar is not None:
+                bar.update(per)
+        tick(name, "design")
+    made.update(inputs.user)
+    try:
+        results = study.benchmark(setup, made, draws=draws, seed=seed, robustness_setup=rob,
+                                  ranges=ranges, backend=backend, progress=tick)
+    finally:
+        if bar is not None:
+            bar.close()
+    return Benchmark(inputs, draws, seed, rob, ranges, results, failed,
+                     registry.labels(inputs.names))
+
+
+def document(bench: Benchmark) -> dict:
+    """The JSON of a run, every value in SI units (None where a loop is
+    unstable): ``{"benchmark": {...}, "vehicle": {field: value}, "setup":
+    {...}, "monte_carlo": {...}, "designs": {name: metrics}}``, the metrics
+    those of :class:`railvib.studies.benchmark.Assessment`, each with its
+    ``source`` (``"thesis"`` or the controller file) and ``label``."""
+    inp, s = bench.inputs, bench.inputs.setup
+    cfg = s.configuration
+    labels = bench.labels
+    out = {"benchmark": {"railvib": __version__, "ranked_by": "comfort.acc_C.N_MV_z",
+                         "ranking": bench.ranking, "vehicle_file": inp.vehicle_file,
+                         "failed": bench.failed},
+           "vehicle": dataclasses.asdict(inp.vehicle),
+           "setup": {"n_modes": s.n_modes, "actuator": s.actuator,
+                     "configuration": None if cfg is None else {
+                         "number": cfg.number, "actuators": list(cfg.actuators),
+                         "sensors": list(cfg.sensors)},
+                     "limits": dataclasses.asdict(s.limits),
+                     "speeds": [v / 3.6 for v in study.SPEEDS_KMH],
+                     "spillover_modes": list(study.SPILLOVER_MODES)},
+           "monte_carlo": {"draws": bench.draws, "seed": bench.seed,
+                           "actuator": bench.robustness_setup.actuator,
+                           "lag_corner": bench.robustness_setup.lag_corner,
+                           # the body-mass bounds in kg for this vehicle (SI), the others as drawn
+                           "ranges": {**dataclasses.asdict(bench.ranges), "mass": [
+                               bench.inputs.vehicle.body_mass * m for m in bench.ranges.mass]}},
+           "designs": {}}
+    for name, a in bench.results.items():
+        source = inp.controller_files.get(name, "thesis")
+        out["designs"][name] = {"source": source, "label": labels.get(name, name),
+                                **a.as_json()}
+    return study.jsonable(out)
