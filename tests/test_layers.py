@@ -2,8 +2,10 @@
 
 (a) Imports: physics (``railvib/*.py``, the frozen ``Setup`` among them) <
 ``railvib.actuators`` < ``railvib.controllers`` < ``railvib.studies`` <
-``railvib.thesis``; a module imports only from its own layer or the layers
-below it. ``railvib.thesis.printed`` holds data only.
+``railvib.thesis`` < ``railvib.app`` (the command line and the benchmark;
+``railvib/__main__.py`` only calls it); a module imports only from its own
+layer or the layers below it. ``railvib.thesis.printed`` holds data only.
+The scorecard's command line starts without importing a model.
 
 (a') One loop builder: no module but :mod:`railvib.controllers.design` closes
 a loop (``control.interconnect``, ``feedback``, ``lft``), apart from the
@@ -100,16 +102,20 @@ def _layer_files():
     actuators = sorted((PACKAGE / "actuators").glob("*.py"))
     controllers = sorted((PACKAGE / "controllers").glob("*.py"))
     studies = sorted((PACKAGE / "studies").glob("*.py"))
+    thesis = sorted(f for f in (PACKAGE / "thesis").rglob("*.py") if not SKIP_DIRS & set(f.parts))
+    app = sorted((PACKAGE / "app").glob("*.py"))
     return {"physics": physics, "actuators": actuators, "controllers": controllers,
-            "studies": studies}
+            "studies": studies, "thesis": thesis, "app": app}
 
 
-#: Packages each layer must not import.
+#: Packages each layer must not import (the application, at the top, may import any).
 FORBIDDEN = {
-    "physics": ("railvib.thesis", "railvib.actuators", "railvib.controllers", "railvib.studies"),
-    "actuators": ("railvib.thesis", "railvib.controllers", "railvib.studies"),
-    "controllers": ("railvib.thesis", "railvib.studies"),
-    "studies": ("railvib.thesis",),
+    "physics": ("railvib.app", "railvib.thesis", "railvib.actuators", "railvib.controllers",
+                "railvib.studies"),
+    "actuators": ("railvib.app", "railvib.thesis", "railvib.controllers", "railvib.studies"),
+    "controllers": ("railvib.app", "railvib.thesis", "railvib.studies"),
+    "studies": ("railvib.app", "railvib.thesis"),
+    "thesis": ("railvib.app",),
 }
 
 
@@ -134,6 +140,9 @@ def test_resolver_sees_relative_absolute_and_dynamic_imports():
     assert _hits(imported_modules("from .actuators.piezo import PiezoParams", "railvib.model"),
                  FORBIDDEN["physics"]) == ["railvib.actuators.piezo",
                                            "railvib.actuators.piezo.PiezoParams"]
+    # a thesis module (even two packages down) importing the application is caught
+    assert _hits(imported_modules("from ...app.run import run", "railvib.thesis.leads.ch7"),
+                 FORBIDDEN["thesis"]) == ["railvib.app.run", "railvib.app.run.run"]
 
 
 def test_every_layer_has_modules():
@@ -147,9 +156,16 @@ def test_every_layer_has_modules():
     assert {f.stem for f in files["physics"]} >= {"setup"}
     assert {f.stem for f in files["studies"]} >= {"common", "ride", "speed", "modes", "robust",
                                                  "limits"}
+    assert {f.stem for f in files["thesis"]} >= {"designs", "scorecard", "rows", "cache",
+                                                "calibrations", "ch4", "ch9"}
+    assert {f.parent.name for f in files["thesis"]} >= {"thesis", "printed", "leads"}
+    assert {f.stem for f in files["app"]} >= {"main", "scorecard_cli", "benchmark", "files",
+                                             "run", "tables", "report", "benchmark_cli"}
+    # what moved up stays up: the command line and the benchmark are the app's
+    assert not {"cli", "benchmark"} & {f.stem for f in files["thesis"]}
 
 
-@pytest.mark.parametrize("layer", ["physics", "actuators", "controllers", "studies"])
+@pytest.mark.parametrize("layer", ["physics", "actuators", "controllers", "studies", "thesis"])
 def test_no_module_imports_a_higher_layer(layer):
     bad = {}
     for f in _layer_files()[layer]:
@@ -158,6 +174,27 @@ def test_no_module_imports_a_higher_layer(layer):
         if hits:
             bad[str(f.relative_to(ROOT))] = hits
     assert not bad, bad
+
+
+def test_the_entry_point_only_calls_the_application():
+    """``railvib/__main__.py`` imports nothing but :mod:`railvib.app.main`."""
+    f = PACKAGE / "__main__.py"
+    imports = imported_modules(f.read_text(), "railvib.__main__")
+    assert imports == {"railvib.app.main", "railvib.app.main.main"}, imports
+
+
+def test_the_scorecard_command_starts_without_the_models():
+    """Importing the entry point, the dispatcher and the scorecard's command
+    line imports neither numpy nor python-control (a table prints from the
+    cache at once); the benchmark's modules come only when it runs."""
+    import subprocess
+    import sys
+    code = ("import sys, railvib.__main__\n"
+            "print(sorted(m for m in ('numpy', 'control', 'railvib.model', 'railvib.app.run',"
+            " 'railvib.thesis.scorecard') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         cwd=ROOT)
+    assert out.stdout.strip() == "[]", out.stdout
 
 
 #: Modules that interconnect systems without closing a vehicle loop -> why.
