@@ -42,7 +42,7 @@ Everything is returned in SI units; NaN where a loop is unstable (None in
 :meth:`Assessment.as_json`). The module imports nothing from
 ``railvib.thesis``: which designs, vehicle, actuators and perturbation
 ranges are the caller's (the command ``python -m railvib benchmark``,
-:mod:`railvib.thesis.benchmark`).
+:mod:`railvib.app.benchmark`).
 
 Examples
 --------

@@ -1,7 +1,7 @@
 """The scorecard's rows as data: their classes, selection, headline and table.
 
 Standard library only (no model is imported), so that the command line
-(:mod:`railvib.thesis.cli`) formats stored rows at once and the scorecard
+(:mod:`railvib.app.scorecard_cli`) formats stored rows at once and the scorecard
 (:mod:`railvib.thesis.scorecard`) computes them; both read this module.
 """
 
