@@ -180,6 +180,14 @@ def test_bad_files_are_refused_naming_file_and_line(case, tmp_path, capsys):
     assert not out.exists()                       # nothing written
 
 
+def test_a_controller_that_is_not_python_is_refused(tmp_path, capsys):
+    path = tmp_path / "car.toml"
+    path.write_text("speed = 60.0\n")
+    rc = benchmark.main(["--controller", str(path), "--quiet"])
+    err = capsys.readouterr().err
+    assert rc == 2 and str(path) in err and "Python file (.py)" in err and "--vehicle" in err
+
+
 def test_a_full_width_gain_is_accepted(tmp_path):
     f = tmp_path / "full.py"
     f.write_text("import numpy as np\nfrom railvib.controllers.design import state_feedback\n\n"

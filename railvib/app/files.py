@@ -223,6 +223,9 @@ def load_controller(path, setup: Setup) -> Design:
     shown = Path(path).name
     if not path.is_file():
         raise BenchmarkInputError(f"{path}: no such controller file")
+    if path.suffix != ".py":
+        raise BenchmarkInputError(f"{path}: a controller file is a Python file (.py) defining "
+                                  "controller(setup); a vehicle goes to --vehicle")
     spec = importlib.util.spec_from_file_location(
         f"railvib_benchmark_controller_{next(_counter)}", path)
     module = importlib.util.module_from_spec(spec)
