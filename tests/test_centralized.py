@@ -276,15 +276,17 @@ def test_central_controller_formula_agrees_with_slycot(hinf, on):
     on another. Balanced, the two routes agree to ~1e-4 under the same
     perturbations, which is why the design does not use sb10fd."""
     import scipy.linalg as sla
+    from railvib.controllers.standard_problem import _partition, _scalings
+    from railvib.controllers.hinf_riccati import _sb10fd
     d = hinf[on]
     n = len(d.controller.output_labels)
-    A, B1, B2, C1, C2, D11, D12, D21, D22 = c._partition(d.plant, 3, n)
-    Su, Sy = c._scalings(D12, D21)
+    A, B1, B2, C1, C2, D11, D12, D21, D22 = _partition(d.plant, 3, n)
+    Su, Sy = _scalings(D12, D21)
     _, (scale, _) = sla.matrix_balance(A, permute=False, separate=True)
     T, Ti = np.diag(scale), np.diag(1 / scale)
     Ps = control.ss(Ti @ A @ T, Ti @ np.hstack([B1, B2 @ Su]), np.vstack([C1, Sy @ C2]) @ T,
                     np.block([[D11, D12 @ Su], [Sy @ D21, Sy @ D22 @ Su]]))
-    K = c._sb10fd(Ps, 3, n, d.gamma)
+    K = _sb10fd(Ps, 3, n, d.gamma)
     slycot_K = control.ss(K.A, K.B @ Sy, Su @ K.C, Su @ K.D @ Sy)
     ours = control.ss(d.controller.A, d.controller.B, d.controller.C, d.controller.D)
     for f in (0.3, 1.0, 3.0, 10.0, 30.0, 100.0):

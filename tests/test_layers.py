@@ -41,7 +41,7 @@ ALLOWED = {
         "Appendix A input: first bending frequency (also printed in the section 4.6 table)",
     ("railvib/params.py", "13.5"):
         "Appendix A geometry: centre of the 27 m body (also the printed mode-1 candidate)",
-    ("railvib/controllers/centralized.py", "8.45"):
+    ("railvib/controllers/weights.py", "8.45"):
         "weight-filter frequency of (8.27), (8.35)-(8.37), printed with the weights",
     ("railvib/beam.py", "8.45"):
         "doctest input of mode_frequencies: the Appendix A first bending frequency",
@@ -166,8 +166,11 @@ ASSEMBLIES = {
         "the actuator's own inner force loop (servo-valve, compensator), a component of the plant",
     "railvib/controllers/skyhook.py":
         "the skyhook controller's estimator chain (open: accelerations in, forces out)",
-    "railvib/controllers/centralized.py":
+    "railvib/controllers/generalized_plant.py":
         "the generalized plant P of (8.19): the vehicle with weights, open at u and y",
+    "railvib/controllers/standard_problem.py":
+        "the closed-loop check of a synthesised controller, Fl(P, K) of the generalized plant "
+        "(its H-infinity norm against gamma; no vehicle loop)",
 }
 LOOP_CALLS = ("interconnect", "feedback", "lft")
 
