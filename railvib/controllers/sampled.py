@@ -31,7 +31,42 @@ sample in order, and optionally:
 * ``demand``: read after every call, the input the law asked for before
   any clipping or projection (default: what it returned);
 * ``solve_seconds``: the wall times of the calls that solved an
-  optimisation (default: every call's time).
+  optimisation (default: every call's time);
+* ``information``: an :class:`Information`, what the law knows of the
+  track (default :meth:`Information.sensors`: nothing beyond its states);
+* ``see(view)``: called just before ``law(x)`` at every sample when the
+  law's information reaches beyond what the car's own states show (a
+  look-ahead or the whole record), with a :class:`TrackView` that holds
+  the record but answers only within the law's class; its time counts in
+  the step's time;
+* ``start(view)``: such a law's set-up before the first sample (after
+  ``reset``, with the view at the first sample; not timed, as a controller
+  is set up before the train moves).
+
+Information, stated and enforced
+--------------------------------
+At sample ``k`` the law has the state ``x(k)``; the track velocity
+``w(k)`` acts between samples ``k`` and ``k + 1``. What a law may know of
+the track is its *information class*:
+
+* **sensors**: the states up to ``x(k)``, hence (with the model) the track
+  velocities up to ``w(k-1)``, and nothing ahead;
+* **wheelbase**: the same measurements, used for what the car itself
+  provides: the rear wheelset meets the front's track ``d`` samples later,
+  so ``w_r(k .. k+d-1) = w_f(k-d .. k-1)`` is already known from the
+  states (:class:`railvib.controllers.mpc_qp.RearPreview` recovers it);
+* **look-ahead of L metres**: a track-geometry database (or a sensor ahead
+  of the train) gives the track up to L metres ahead of the front wheelset,
+  ``w_f(k .. k+h-1)`` and ``w_r(k .. k+h+d-1)`` with ``h = L / (v T_s)``;
+* **clairvoyant**: the whole record (no law on a real car; the physical
+  limit of :mod:`railvib.controllers.clairvoyant`).
+
+The simulator enforces it: a law of the first two classes is given no
+view of the record at all, and a look-ahead law's :class:`TrackView`
+raises :class:`InformationError` for any sample beyond its class. The
+record is drawn long enough for the look-ahead past its end (the seeded
+draws are the same: a longer record of the same seed starts with the
+shorter one).
 
 Units: SI throughout (N, V, m, m/s, m/s^2, s).
 """
@@ -47,7 +82,8 @@ import numpy as np
 from ..params import VehicleParams
 from ..track import random_track
 
-__all__ = ["LawRecord", "PassiveLaw", "GainLaw", "simulate"]
+__all__ = ["LawRecord", "PassiveLaw", "GainLaw", "Information", "InformationError",
+           "TrackView", "information_of", "simulate"]
 
 
 @dataclass
@@ -60,7 +96,9 @@ class LawRecord:
     time of each call; solve_seconds : array of the solving calls' times
     (a law that solves optimisations; otherwise equal to ``step_seconds``);
     u_max : (n_u,) the input bounds (inf where none); inputs : input names;
-    states : array (N, n) of x(k).
+    states : array (N, n) of x(k); step_cpu_seconds : array (N,) the CPU
+    time of the calling thread in each call (what the law computed,
+    without the time the scheduler gave to other work).
     """
 
     law: str
@@ -72,6 +110,132 @@ class LawRecord:
     u_max: np.ndarray
     inputs: tuple
     states: np.ndarray | None = None
+    step_cpu_seconds: np.ndarray | None = None
+
+
+class InformationError(LookupError):
+    """A law asked for track data beyond its information class."""
+
+
+@dataclass(frozen=True)
+class Information:
+    """What a law knows of the track (module doc, "Information").
+
+    Parameters
+    ----------
+    kind : str
+        ``"sensors"``, ``"wheelbase"``, ``"lookahead"`` or ``"clairvoyant"``.
+    front, rear : int
+        Samples of the front and rear track velocities known from the
+        current sample on: ``w_f(k .. k+front-1)``, ``w_r(k .. k+rear-1)``
+        (0: none; for ``"clairvoyant"`` the whole record).
+    metres : float
+        The look-ahead distance (m) of a ``"lookahead"`` class (0 otherwise).
+    """
+
+    kind: str = "sensors"
+    front: int = 0
+    rear: int = 0
+    metres: float = 0.0
+
+    KINDS = ("sensors", "wheelbase", "lookahead", "clairvoyant")
+
+    def __post_init__(self):
+        if self.kind not in self.KINDS:
+            raise ValueError(f"kind must be one of {self.KINDS}, got {self.kind!r}")
+        if self.front < 0 or self.rear < 0 or not math.isfinite(self.metres) or self.metres < 0:
+            raise ValueError("front, rear and metres must be non-negative")
+
+    @classmethod
+    def sensors(cls) -> "Information":
+        """Nothing beyond the states."""
+        return cls("sensors")
+
+    @classmethod
+    def wheelbase(cls, delay_samples: int) -> "Information":
+        """The rear wheelset's next ``delay_samples`` track velocities, which
+        the front wheelset has already met (known from the states)."""
+        return cls("wheelbase", 0, int(delay_samples))
+
+    @classmethod
+    def lookahead(cls, metres: float, p: VehicleParams, sample_time: float) -> "Information":
+        """A track database reaching ``metres`` ahead of the front wheelset
+        at the speed of ``p``; the rear wheelset, the wheelbase behind, sees
+        that much more."""
+        if not (math.isfinite(metres) and metres > 0):
+            raise ValueError(f"metres must be positive, got {metres!r}")
+        h = int(round(metres / (p.speed * sample_time)))
+        d = int(round(p.delay / sample_time))
+        return cls("lookahead", h, h + d, float(metres))
+
+    @classmethod
+    def clairvoyant(cls) -> "Information":
+        """The whole record."""
+        return cls("clairvoyant")
+
+    @property
+    def needs_view(self) -> bool:
+        """Whether the law needs data the car's states do not show."""
+        return self.kind in ("lookahead", "clairvoyant")
+
+    def label(self) -> str:
+        """A short description for tables."""
+        if self.kind == "lookahead":
+            return f"look-ahead {self.metres:g} m (track database)"
+        if self.kind == "wheelbase":
+            return "sensors + wheelbase (rear from front)"
+        return {"sensors": "sensors only", "clairvoyant": "whole record (clairvoyant)"}[self.kind]
+
+
+def information_of(law) -> Information:
+    """A law's declared :class:`Information` (sensors only if it declares none)."""
+    info = getattr(law, "information", None)
+    return Information.sensors() if info is None else info
+
+
+class TrackView:
+    """The record as a law of a given class may see it at the current sample.
+
+    ``front(n)`` returns ``w_f(k .. k+n-1)`` and ``rear(n)`` ``w_r(k ..
+    k+n-1)`` (m/s); asking for more than the class allows raises
+    :class:`InformationError`. The simulator moves ``k``; the law cannot.
+    """
+
+    def __init__(self, w_front, w_rear, information: Information):
+        self._wf = np.asarray(w_front, float)
+        self._wr = np.asarray(w_rear, float)
+        self.information = information
+        self._k = 0
+        clair = information.kind == "clairvoyant"
+        self._nf = self._wf.size if clair else int(information.front)
+        self._nr = self._wr.size if clair else int(information.rear)
+
+    @property
+    def k(self) -> int:
+        """The current sample."""
+        return self._k
+
+    def _advance(self, k: int):
+        self._k = int(k)
+
+    def _get(self, w, n, allowed, which):
+        n = int(n)
+        if n > allowed:
+            raise InformationError(
+                f"{which} track velocities {n} samples ahead asked for; the law's class "
+                f"({self.information.label()}) allows {allowed}")
+        out = w[self._k:self._k + n]
+        if out.size < n:            # past the drawn record: unknown, its mean (zero)
+            out = np.concatenate([out, np.zeros(n - out.size)])
+        return out
+
+    def front(self, n: int) -> np.ndarray:
+        """``w_f(k .. k+n-1)`` (m/s)."""
+        return self._get(self._wf, n, self._nf, "front")
+
+    def rear(self, n: int) -> np.ndarray:
+        """``w_r(k .. k+n-1)`` (m/s)."""
+        return self._get(self._wr, n, self._nr, "rear")
 
 
 class PassiveLaw:
@@ -118,7 +282,9 @@ def simulate(law, plant, p: VehicleParams, duration: float, seed: int = 0, u_max
     Parameters
     ----------
     law : callable
-        ``law(x) -> u`` with the optional members of the module doc.
+        ``law(x) -> u`` with the optional members of the module doc; a law
+        whose ``information`` needs the record gets it through ``see``
+        (:class:`TrackView`), never more than its class allows.
     plant : object
         The sampled plant: ``A, B1, B2, C, D1u, Ts, inputs, outputs`` (the
         matrices of (8.38)-(8.40), as
@@ -156,24 +322,35 @@ def simulate(law, plant, p: VehicleParams, duration: float, seed: int = 0, u_max
     A, B2, C, D1u = (np.asarray(M, float) for M in (pl.A, pl.B2, pl.C, pl.D1u))
     N_in = B2.shape[1]
     u_max = np.full(N_in, np.inf) if u_max is None else np.asarray(u_max, float)
-    t, wf, wr, _ = random_track(p, duration, pl.Ts, seed)
-    N, n = t.size, A.shape[0]
+    info = information_of(law)
+    extra = max(info.front, info.rear) if info.kind == "lookahead" else 0
+    N = int(round(duration / pl.Ts))
+    t, wf, wr, _ = random_track(p, (N + extra) * pl.Ts, pl.Ts, seed)
+    view = TrackView(wf, wr, info) if info.needs_view else None
+    t, wf, wr = t[:N], wf[:N], wr[:N]
+    n = A.shape[0]
     BW = np.vstack([wf, wr]).T @ np.asarray(pl.B1, float).T
     X, U, D = np.empty((N, n)), np.empty((N, N_in)), np.empty((N, N_in))
-    T = np.empty(N)
+    T, Tc = np.empty(N), np.empty(N)
     if hasattr(law, "reset"):
         law.reset()
+    if view is not None and hasattr(law, "start"):
+        law.start(view)             # set-up before the first sample, untimed
     has_demand = hasattr(law, "demand")
     x = np.zeros(n)
-    clock = time.perf_counter
+    clock, cpu = time.perf_counter, time.thread_time
     from tqdm.auto import tqdm
     bar = tqdm(total=N, disable=not progress, unit="sample",
                desc=str(getattr(law, "name", "law")))
     for k in range(N):
         X[k] = x
-        t0 = clock()
+        c0, t0 = cpu(), clock()
+        if view is not None:
+            view._advance(k)
+            law.see(view)
         u = law(x)
         T[k] = clock() - t0
+        Tc[k] = cpu() - c0
         if k == 0 and np.shape(u) != (N_in,):
             raise ValueError(f"the law must return {N_in} inputs {tuple(pl.inputs)}, "
                              f"got shape {np.shape(u)}")
@@ -189,4 +366,4 @@ def simulate(law, plant, p: VehicleParams, duration: float, seed: int = 0, u_max
     sig.update({nm: U[:, i] for i, nm in enumerate(pl.inputs)})
     solves = np.asarray(getattr(law, "solve_seconds", T), float)
     return LawRecord(getattr(law, "name", type(law).__name__), t, sig, D, T,
-                     solves if solves.size else T, u_max, tuple(pl.inputs), X)
+                     solves if solves.size else T, u_max, tuple(pl.inputs), X, Tc)
