@@ -130,7 +130,7 @@ def test_preview_recovers_the_rear_track(lmi, bounds, p):
         x = lmi.A @ x + lmi.B2 @ u + lmi.B1 @ np.array([wf[k], wr[k]])
     assert checked >= 3
     with pytest.raises(ValueError):
-        mq.RearPreview(lmi, N - 1, N)
+        mq.RearPreview(lmi, 0, N)
 
 
 def test_qp_law_keeps_the_bounds_where_clipping_does_not(lmi, bounds, p):

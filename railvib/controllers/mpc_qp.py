@@ -104,10 +104,13 @@ import numpy as np
 
 from .design import Design, state_feedback
 from .mpc import MPC_OUTPUTS, MixedLMI
+from .sampled import Information
 
 __all__ = ["SOLVERS", "DEFAULT_BLOCKS", "DEFAULT_MARGIN", "game_cost", "CondensedQP",
-           "condense", "default_points", "RearPreview", "QPMPC", "qp_mpc",
-           "finite_horizon_gain", "qp_design"]
+           "condense", "default_points", "RearPreview", "TrackPreview", "QPMPC", "qp_mpc",
+           "finite_horizon_gain", "qp_design", "PLAN_BLOCKS", "PLAN_MARGIN",
+           "PLAN_ITER_LIMIT", "PLAN_OPEN_WEIGHT", "PLAN_LOOKAHEAD_M", "plan_points",
+           "plan_mpc"]
 
 #: QP solvers :class:`QPMPC` can use (each imported only when asked for).
 SOLVERS = ("daqp", "osqp", "piqp", "proxqp")
@@ -224,9 +227,15 @@ class CondensedQP:
     ``0.5 v' H v + f' v``. ``F`` the gain, ``u_scale`` (n_u,) the input
     scaling (N, V), ``blocks`` and ``points`` the structure, ``kinds`` a
     label per row (``"u0"``, ``"slack"``, ``"defl+"``, ``"defl-"``, ``"u"``).
-    ``W_rear`` (m, horizon): the rows' response to the rear track velocities
-    over the horizon (m/s), for the preview (:class:`QPMPC`); the rows'
-    offsets are then ``G x + W_rear w_rear``.
+    ``W_rear`` and ``W_front`` (m, horizon): the rows' response to the rear
+    and front track velocities over the horizon (m/s), for a preview
+    (:class:`QPMPC`); the rows' offsets are then ``G x + W_front w_front +
+    W_rear w_rear`` with the velocities the law knows (zero, their mean,
+    for the others). ``closed``: samples predicted in closed loop (the
+    rest open loop); ``A_open``, ``B1`` the plant's; ``defl_rows`` the
+    deflection rows (in the order point, output, upper then lower),
+    ``defl_points`` the points and ``defl_C`` the bounded outputs' rows
+    divided by their bounds (for the recursive preview of :class:`QPMPC`).
     """
 
     H: np.ndarray
@@ -243,6 +252,17 @@ class CondensedQP:
     kinds: tuple
     margin: float
     W_rear: np.ndarray
+    W_front: np.ndarray
+    closed: int = 0
+    A_open: np.ndarray | None = None
+    B1: np.ndarray | None = None
+    defl_rows: np.ndarray | None = None
+    defl_points: np.ndarray | None = None
+    defl_C: np.ndarray | None = None
+    soft_rows: tuple | None = None
+    block_of: np.ndarray | None = None
+    open_cols: tuple | None = None
+    tail_inputs: tuple | None = None
 
     @property
     def n_var(self) -> int:
@@ -257,7 +277,10 @@ class CondensedQP:
 
 def condense(lmi: MixedLMI, bounds, blocks=DEFAULT_BLOCKS, points=None,
              margin: float = 0.0, soft_linear: float = 1e3,
-             soft_quadratic: float = 1e2) -> CondensedQP:
+             soft_quadratic: float = 1e2, tightening=None,
+             inputs_at_points: bool = False, slack_edges=(), closed_samples=None,
+             open_weight: float = 1.0, soft: str = "slack",
+             tail_inputs=None) -> CondensedQP:
     r"""Build the condensed QP of the module doc.
 
     Parameters
@@ -279,6 +302,18 @@ def condense(lmi: MixedLMI, bounds, blocks=DEFAULT_BLOCKS, points=None,
     soft_linear, soft_quadratic : float
         Weights rho_1, rho_2 of the slack (in the scaled variables,
         relative to the normalised Hessian).
+    tightening : array_like, optional
+        Shape (horizon,): a further tightening per sample ahead, the bound
+        at sample j being ``(1 - tightening[j-1]) (1 - margin) y_max``
+        (e.g. :func:`tube_tightening`); default none.
+    inputs_at_points : bool
+        Bound the predicted inputs ``F x_j + c_b(j)`` at the deflection
+        points too (default: at the block starts only).
+    slack_edges : sequence of int
+        Samples ahead that split the points into groups with a slack each
+        (per output): a point ``j`` is in the group of the edges below it.
+        Default none: one slack per output, the worst predicted exceedance
+        over the whole horizon.
 
     Returns
     -------
@@ -301,6 +336,10 @@ def condense(lmi: MixedLMI, bounds, blocks=DEFAULT_BLOCKS, points=None,
         raise ValueError(f"margin must be in [0, 1), got {margin!r}")
     if not (soft_linear > 0 and soft_quadratic > 0):
         raise ValueError("soft weights must be positive")
+    if tightening is not None:
+        tightening = np.asarray(tightening, float)
+        if tightening.shape != (N,) or np.any(tightening < 0) or np.any(tightening >= 1):
+            raise ValueError(f"tightening must have shape ({N},) with values in [0, 1)")
     F = lmi.F_inf
     _, Ru, _ = game_cost(lmi)
     pl = lmi.plant
@@ -318,29 +357,59 @@ def condense(lmi: MixedLMI, bounds, blocks=DEFAULT_BLOCKS, points=None,
     nb = len(blocks)
     starts = np.cumsum((0,) + blocks)[:-1]
     block_of = np.repeat(np.arange(nb), blocks)
-    # variable layout: c_0 (nu), s (ns), c_1..c_{nb-1} (nu each)
+    edges = tuple(sorted(set(int(e) for e in slack_edges)))
+    if any(not 1 <= e < N for e in edges):
+        raise ValueError(f"slack_edges must lie in 1..{N - 1}")
+    if soft not in ("slack", "rows"):
+        raise ValueError(f"soft must be 'slack' or 'rows', got {soft!r}")
+    n_groups = len(edges) + 1
+    # slacks: one per output and group of points (none with soft rows: the
+    # solver penalises each row's violation itself)
+    nst = ns * n_groups if soft == "slack" else 0
+    closed = N if closed_samples is None else int(closed_samples)
+    if not (1 <= closed <= N and (closed == N or closed in set(int(j) for j in starts))):
+        raise ValueError("closed_samples must be a block start in 1..horizon")
+    # open-loop blocks (start >= closed): u = c_b, simply bounded; closed-loop
+    # blocks: u = F x + c_b. Layout: c_0 (nu), s (nst), the open-loop blocks,
+    # then the closed-loop ones (simple bounds come first for DAQP)
+    open_b = [b for b in range(1, nb) if starts[b] >= closed]
+    closed_b = [b for b in range(1, nb) if starts[b] < closed]
+    tail = tuple(range(nu)) if tail_inputs is None else tuple(int(i) for i in tail_inputs)
+    if not tail or any(not 0 <= i < nu for i in tail):
+        raise ValueError(f"tail_inputs must be input indices in 0..{nu - 1}")
+    ins = {b: (tail if b in open_b else tuple(range(nu))) for b in range(nb)}
+    cols, at_ = {0: slice(0, nu)}, nu + nst
+    for b in open_b + closed_b:
+        cols[b] = slice(at_, at_ + len(ins[b]))
+        at_ += len(ins[b])
     def col(b):
-        return slice(0, nu) if b == 0 else slice(nu + ns + (b - 1) * nu, nu + ns + b * nu)
-    nv = nu * nb + ns
+        return cols[b]
+    nv = at_
     Du = np.diag(u_max)
+    BD = {b: B2[:, list(ins[b])] * u_max[list(ins[b])][None, :] for b in range(nb)}
     Acl = A + B2 @ F
-    Phi = np.eye(n)
-    Gam = np.zeros((n, nv))
-    Phis, Gams = [Phi], [Gam]
-    # response of x_j to the rear track velocities w_r(0..N-1): Wx[j] (n, N)
-    b_rear = pl.B1[:, 1]
-    Wx = np.zeros((n, N))
-    Wxs = [Wx]
+    # x_j = Phi_j x + Gam_j v + Wf_j w_f(0..N-1) + Wr_j w_r(0..N-1); kept at the
+    # samples the rows need only (the response to the track is (n, N) per sample)
+    u_points = sorted(j for j in ({int(j) for j in starts[1:]}
+                      | ({j for j in points if j < N} if inputs_at_points else set()))
+                      if j < closed)
+    need = set(points) | set(u_points)
+    Phi, Gam = np.eye(n), np.zeros((n, nv))
+    Wf, Wr = np.zeros((n, N)), np.zeros((n, N))
+    b_front, b_rear = pl.B1[:, 0], pl.B1[:, 1]
+    at = {}
     for j in range(N):
-        Gam = Acl @ Gam
-        Gam[:, col(block_of[j])] += B2 @ Du
-        Phi = Acl @ Phi
-        Wx = Acl @ Wx
-        Wx[:, j] += b_rear
-        Phis.append(Phi)
-        Gams.append(Gam)
-        Wxs.append(Wx)
-    rows_W = []
+        T = Acl if j < closed else A
+        Gam = T @ Gam
+        Gam[:, col(block_of[j])] += BD[int(block_of[j])]
+        Phi = T @ Phi
+        Wf, Wr = T @ Wf, T @ Wr
+        Wf[:, j] += b_front
+        Wr[:, j] += b_rear
+        if j + 1 in need:
+            at[j + 1] = (Phi.copy(), Gam.copy(), Wf.copy(), Wr.copy())
+    zero = np.zeros(N)
+    rows_F, rows_W = [], []
     rows_A, rows_G, lo, up, kinds = [], [], [], [], []
     # simple bounds: c_0 and s
     for i in range(nu):
@@ -348,66 +417,107 @@ def condense(lmi: MixedLMI, bounds, blocks=DEFAULT_BLOCKS, points=None,
         r[i] = 1.0
         rows_A.append(r)
         rows_G.append(F[i] / u_max[i])
-        rows_W.append(np.zeros(N))
+        rows_F.append(zero)
+        rows_W.append(zero)
         lo.append(-_U_INSIDE)
         up.append(_U_INSIDE)
         kinds.append("u0")
-    for o in range(ns):
+    for o in range(nst):
         r = np.zeros(nv)
         r[nu + o] = 1.0
         rows_A.append(r)
         rows_G.append(np.zeros(n))
-        rows_W.append(np.zeros(N))
+        rows_F.append(zero)
+        rows_W.append(zero)
         lo.append(0.0)
         up.append(_BIG)
         kinds.append("slack")
+    for b in open_b:                      # open-loop inputs: simple bounds
+        for i in range(len(ins[b])):
+            r = np.zeros(nv)
+            r[col(b).start + i] = 1.0
+            rows_A.append(r)
+            rows_G.append(np.zeros(n))
+            rows_F.append(zero)
+            rows_W.append(zero)
+            lo.append(-_U_INSIDE)
+            up.append(_U_INSIDE)
+            kinds.append("u open")
     yb = (1.0 - margin) * y_max
     for j in points:
+        Phi_j, Gam_j, Wf_j, Wr_j = at[j]
+        tight = 1.0 - (tightening[j - 1] if tightening is not None else 0.0)
+        so = nu + ns * sum(j > e for e in edges)       # this point's group of slacks
         for o in range(ns):
-            a = Cy[o] @ Gams[j] / y_max[o]
-            g = Cy[o] @ Phis[j] / y_max[o]
-            wr = Cy[o] @ Wxs[j] / y_max[o]
+            a = Cy[o] @ Gam_j / y_max[o]
+            g = Cy[o] @ Phi_j / y_max[o]
+            wf = Cy[o] @ Wf_j / y_max[o]
+            wr = Cy[o] @ Wr_j / y_max[o]
+            if soft == "rows":                    # |y| <= yb, one soft row
+                rows_F.append(wf)
+                rows_W.append(wr)
+                rows_A.append(a)
+                rows_G.append(g)
+                lo.append(-tight * yb[o] / y_max[o])
+                up.append(tight * yb[o] / y_max[o])
+                kinds.append("defl soft")
+                continue
+            rows_F += [wf, wf]
             rows_W += [wr, wr]
             r = a.copy()
-            r[nu + o] -= 1.0                      # y - s <= yb
+            r[so + o] -= 1.0                      # y - s <= yb
             rows_A.append(r)
             rows_G.append(g)
             lo.append(-_BIG)
-            up.append(yb[o] / y_max[o])
+            up.append(tight * yb[o] / y_max[o])
             kinds.append("defl+")
             r = a.copy()
-            r[nu + o] += 1.0                      # y + s >= -yb
+            r[so + o] += 1.0                      # y + s >= -yb
             rows_A.append(r)
             rows_G.append(g)
-            lo.append(-yb[o] / y_max[o])
+            lo.append(-tight * yb[o] / y_max[o])
             up.append(_BIG)
             kinds.append("defl-")
-    for b in range(1, nb):
-        j = starts[b]
-        M = F @ Gams[j]
+    for j in u_points:
+        b = int(block_of[j])
+        Phi_j, Gam_j, Wf_j, Wr_j = at[j]
+        M = F @ Gam_j
         M[:, col(b)] += Du
-        Gx = F @ Phis[j]
-        Wu = F @ Wxs[j]
+        Gx = F @ Phi_j
+        Wuf, Wur = F @ Wf_j, F @ Wr_j
         for i in range(nu):
             rows_A.append(M[i] / u_max[i])
             rows_G.append(Gx[i] / u_max[i])
-            rows_W.append(Wu[i] / u_max[i])
+            rows_F.append(Wuf[i] / u_max[i])
+            rows_W.append(Wur[i] / u_max[i])
             lo.append(-_U_INSIDE)
             up.append(_U_INSIDE)
             kinds.append("u")
     H = np.zeros((nv, nv))
     Rs = Du @ Ru @ Du
     for b in range(nb):
-        H[col(b), col(b)] = blocks[b] * Rs
+        ix = list(ins[b])
+        H[col(b), col(b)] = (blocks[b] * Rs[np.ix_(ix, ix)]
+                             * (open_weight if b in open_b else 1.0))
     scale = float(np.max(np.diag(H)))
     H /= scale
     f = np.zeros(nv)
-    for o in range(ns):
+    for o in range(nst):
         H[nu + o, nu + o] = soft_quadratic
         f[nu + o] = soft_linear
+    soft_w = (float(soft_linear), float(soft_quadratic)) if soft == "rows" else None
+    defl = np.array([i for i, k in enumerate(kinds) if k.startswith("defl")], dtype=int)
+    defl_pts = np.array(points, dtype=int)
+    defl_C = Cy / y_max[:, None]
     return CondensedQP(H, f, np.array(rows_A), np.array(rows_G), np.array(lo), np.array(up),
-                       nu + ns, F.copy(), u_max.copy(), blocks, points, tuple(kinds),
-                       float(margin), np.array(rows_W))
+                       nu + nst + sum(len(ins[b]) for b in open_b), F.copy(), u_max.copy(),
+                       blocks, points,
+                       tuple(kinds),
+                       float(margin), np.array(rows_W), np.array(rows_F), closed,
+                       np.asarray(A, float), np.asarray(pl.B1, float), defl, defl_pts, defl_C,
+                       soft_w, block_of,
+                       tuple(col(b) if b in open_b else None for b in range(nb))
+                       if open_b else None, tail)
 
 
 # ---------------------------------------------------------------------------
@@ -426,7 +536,16 @@ class _DAQP:
         self.bu = np.minimum(qp.upper, 1e30).copy()
         self.bl = np.maximum(qp.lower, -1e30).copy()
         self.sense = np.zeros(self.bu.size, dtype=np.int32)
+        soft = np.array([k == "defl soft" for k in qp.kinds])
+        if qp.soft_rows is not None:
+            self.sense[soft] = 8                  # DAQP's soft constraints
         self.m.setup(self.H, self.f, self.A, self.bu, self.bl, self.sense)
+        if qp.soft_rows is not None:
+            lin, quad = qp.soft_rows
+            m = self.bu.size
+            r = np.full(m, 1.0 / quad)
+            w = np.full(m, lin)
+            self.m.soft_weights(rho_l=r, rho_u=r, w_l=w, w_u=w)
 
     def solve(self, lower, upper):
         self.bu[:] = upper
@@ -509,8 +628,9 @@ _BACKENDS = {"daqp": _DAQP, "osqp": _OSQP, "piqp": _PIQP, "proxqp": _ProxQP}
 
 
 class RearPreview:
-    r"""The rear wheelset's track velocities over the horizon, from the front
-    ones the states have already shown (wheelbase preview).
+    r"""The rear wheelset's track velocities ahead, from the front ones the
+    states have already shown (wheelbase preview; information class
+    :meth:`~railvib.controllers.sampled.Information.wheelbase`).
 
     The rear input is the front one delayed by ``d = round(tau / Ts)``
     samples (:func:`railvib.track.random_track`, (3.20)). The law sees the
@@ -523,23 +643,25 @@ class RearPreview:
 
     and for ``j < d`` the rear velocity ``w_r(k + j) = w_f(k + j - d)`` is a
     front velocity already recovered. Velocities before the law's first call
-    are taken as zero (it knows nothing of them).
+    are taken as zero (it knows nothing of them); beyond ``d`` samples ahead
+    the rear velocities are unknown (the prediction takes their mean, zero).
 
     Parameters
     ----------
     lmi : MixedLMI
         The plant (A, B_1, B_2).
     delay_samples : int
-        ``d``; must be at least the horizon.
+        ``d`` (>= 1).
     horizon : int
-        Samples of preview returned by :meth:`window`.
+        Samples of the prediction; :meth:`window` returns ``min(d, horizon)``.
     """
 
     def __init__(self, lmi: MixedLMI, delay_samples: int, horizon: int):
         d, N = int(delay_samples), int(horizon)
-        if not (N >= 1 and d >= N):
-            raise ValueError(f"the delay ({d} samples) must be at least the horizon ({N})")
+        if not (N >= 1 and d >= 1):
+            raise ValueError(f"the delay ({d} samples) and the horizon ({N}) must be positive")
         self.d, self.N = d, N
+        self.information = Information.wheelbase(d)
         self._A, self._B2 = lmi.A, lmi.B2
         self._B1p = np.linalg.pinv(lmi.B1)
         self.reset()
@@ -564,9 +686,139 @@ class RearPreview:
         self._k += 1
 
     def window(self) -> np.ndarray:
-        """``w_r(k .. k + N - 1)`` (m/s), shape (N,)."""
+        """``w_r(k .. k + min(d, N) - 1)`` (m/s)."""
         s = self._k % self.d
-        return self._hist[s:s + self.N]
+        return self._hist[s:s + min(self.d, self.N)]
+
+    def windows(self):
+        """The known velocities ahead: ``(w_front, w_rear)``, each of the
+        length known (here: no front one)."""
+        return _EMPTY, self.window()
+
+
+_EMPTY = np.zeros(0)
+
+
+class TrackPreview:
+    """Track velocities ahead from a track database of ``metres`` ahead of the
+    front wheelset (information class
+    :meth:`~railvib.controllers.sampled.Information.lookahead`).
+
+    The simulator hands the law a :class:`~railvib.controllers.sampled.TrackView`
+    at every sample (``see``), which answers only within the class: the
+    front velocities ``h = metres / (v T_s)`` samples ahead, the rear ones
+    ``h + d`` (the rear wheelset is the wheelbase behind). Beyond them the
+    prediction takes the mean, zero.
+
+    Parameters
+    ----------
+    information : Information
+        A ``"lookahead"`` class.
+    horizon : int
+        Samples of the prediction (the windows are cut to it).
+    """
+
+    def __init__(self, information: Information, horizon: int):
+        if information.kind != "lookahead":
+            raise ValueError("a track preview needs a look-ahead information class")
+        self.information, self.N = information, int(horizon)
+        self._nf = min(information.front, self.N)
+        self._nr = min(information.rear, self.N)
+        self.reset()
+
+    def reset(self):
+        """Nothing seen yet."""
+        self._wf, self._wr = np.zeros(self._nf), np.zeros(self._nr)
+
+    def see(self, view):
+        """Read the windows of this sample from the view."""
+        self._wf, self._wr = view.front(self._nf), view.rear(self._nr)
+
+    def observe(self, x):
+        """Nothing (the database, not the states, gives the track)."""
+
+    def applied(self, u):
+        """Nothing."""
+
+    def windows(self):
+        """``(w_front(k .. k+h-1), w_rear(k .. k+h+d-1))``, cut to the horizon (m/s)."""
+        return self._wf, self._wr
+
+
+class _PreviewResponse:
+    r"""The bounded outputs' predicted response, at the constraint points, to
+    one wheelset's known track velocities, updated in O(n^2) per sample.
+
+    The prediction is open loop after the first move (``closed_samples=1``),
+    so the part of the state ``p`` samples ahead due to the known window
+    ``w(k .. k+h-1)`` (``h <= N``) is, with the running open-loop response
+    :math:`S(m) = A S(m-1) + b\, w(m-1)` to every velocity known so far,
+
+    .. math::
+
+        R_p = S(k+p) - A^p S(k) \ (p \le h), \qquad
+        R_p = A^{p-h} S(k+h) - A^p S(k) \ (p > h).
+
+    ``S`` is kept for the ``h + 1`` samples ``k .. k+h`` (a ring), each sample
+    appending one ``S`` (one matrix-vector product) and its outputs ``C S``;
+    the points need the products with ``C A^p`` (precomputed) only. Exact
+    (to round-off) for a window that only slides: a velocity once known is
+    not revised.
+    """
+
+    def __init__(self, A, b, C, points, N: int, h: int):
+        n = A.shape[0]
+        self.A, self.b, self.C, self.h = A, b, C, int(h)
+        pts = np.asarray(points, dtype=int)
+        self.near = pts[pts <= self.h]
+        self.far = pts[pts > self.h]
+        need = set(pts.tolist()) | set((self.far - self.h).tolist())
+        CA, Ap = {}, np.eye(n)                                           # C A^p
+        for p in range(int(pts.max()) + 1):
+            if p in need:
+                CA[p] = C @ Ap
+            Ap = A @ Ap
+        ns = C.shape[0]
+        self.M = np.vstack([CA[int(p)] for p in pts])
+        self.Mfar = (np.vstack([CA[int(p - self.h)] for p in self.far])
+                     if self.far.size else np.zeros((0, n)))
+        self.ns, self.n_near = ns, self.near.size
+        L = self.L = self.h + 1
+        self.S = np.zeros((L, n))
+        self.Y = np.zeros((L, ns))
+        self.k = 0
+
+    def start(self, window):
+        """The window ``w(0 .. h-1)`` at the first sample, from rest (a loop over it)."""
+        self.S[:] = 0.0
+        self.Y[:] = 0.0
+        self.k = 0
+        x = np.zeros(self.A.shape[0])
+        for m in range(1, self.h + 1):
+            x = self.A @ x + self.b * window[m - 1]
+            self.S[m % self.L] = x
+            self.Y[m % self.L] = self.C @ x
+
+    def shift(self, window):
+        """Move on one sample; ``window[-1]`` is the velocity newly known."""
+        if not self.h:
+            return
+        k, L = self.k, self.L
+        x = self.A @ self.S[(k + self.h) % L] + self.b * window[-1]
+        self.S[(k + self.h + 1) % L] = x          # overwrites S(k), no longer needed
+        self.Y[(k + self.h + 1) % L] = self.C @ x
+        self.k = k + 1
+
+    def outputs(self) -> np.ndarray:
+        """``C R_p`` at the points, shape (points, outputs)."""
+        if not self.h:
+            return np.zeros((self.M.shape[0] // self.ns, self.ns))
+        k, L, ns = self.k, self.L, self.ns
+        out = -(self.M @ self.S[k % L]).reshape(-1, ns)
+        out[:self.n_near] += self.Y[(k + self.near) % L]
+        if self.far.size:
+            out[self.n_near:] += (self.Mfar @ self.S[(k + self.h) % L]).reshape(-1, ns)
+        return out
 
 
 class QPMPC:
@@ -582,10 +834,12 @@ class QPMPC:
         Label (default ``"QP MPC (<solver>)"``).
     sample_time : float
         Sample time (s) of the model the QP was built on.
-    preview : RearPreview, optional
-        Add the rear track velocities it recovers to the predictions of the
-        constrained rows (``W_rear`` of :class:`CondensedQP`); the cost is
-        unchanged, so the law is still ``F_inf x`` where no bound is near.
+    preview : RearPreview or TrackPreview, optional
+        Add the track velocities it knows ahead to the predictions of the
+        constrained rows (``W_front``, ``W_rear`` of :class:`CondensedQP`);
+        the cost is unchanged, so the law is still ``F_inf x`` where no bound
+        is near. The law's ``information`` is the preview's (sensors only
+        without one).
 
     Attributes
     ----------
@@ -610,7 +864,8 @@ class QPMPC:
     """
 
     def __init__(self, qp: CondensedQP, solver: str = "daqp", name: str | None = None,
-                 sample_time: float = 1e-3, preview: RearPreview | None = None):
+                 sample_time: float = 1e-3, preview: RearPreview | None = None,
+                 iter_limit: int | None = None):
         if solver not in SOLVERS:
             raise ValueError(f"solver must be one of {SOLVERS}, got {solver!r}")
         if not (isinstance(sample_time, (int, float)) and math.isfinite(sample_time)
@@ -618,8 +873,17 @@ class QPMPC:
             raise ValueError(f"sample_time must be positive, got {sample_time!r}")
         if preview is not None and preview.N != qp.W_rear.shape[1]:
             raise ValueError("the preview's horizon must equal the QP's")
+        if iter_limit is not None and (solver != "daqp" or int(iter_limit) < 1):
+            raise ValueError("iter_limit is a positive number of DAQP iterations")
+        self.iter_limit = None if iter_limit is None else int(iter_limit)
         self.qp, self.solver, self.preview = qp, solver, preview
-        self.name = name or (f"QP MPC ({solver}" + (", rear preview)" if preview else ")"))
+        self.information = (Information.sensors() if preview is None
+                            else preview.information)
+        if name is None:
+            extra = {"sensors": "", "wheelbase": ", rear preview",
+                     "lookahead": f", look-ahead {self.information.metres:g} m"}
+            name = f"QP MPC ({solver}{extra[self.information.kind]})"
+        self.name = name
         self.sample_time = float(sample_time)
         self._u_max = qp.u_scale
         self._nu = qp.F.shape[0]
@@ -628,27 +892,89 @@ class QPMPC:
     def reset(self):
         """Cold start: a new solver workspace, counters zeroed."""
         self._backend = _BACKENDS[self.solver](self.qp)
+        if self.iter_limit is not None:
+            self._backend.m.settings = {"iter_limit": self.iter_limit}
         self.failures = self.demanded_over = self.calls = self.iterations = 0
+        self.fallbacks = 0
+        self._plan, self._plan_age = None, 0
         self.demand = np.zeros(self._nu)
         if self.preview is not None:
             self.preview.reset()
+        qp = self.qp
+        self._shifted = None
+        if self.preview is not None and qp.closed == 1 and qp.A_open is not None:
+            N = qp.W_rear.shape[1]
+            hf, hr = (w.size for w in self.preview.windows())
+            self._shifted = tuple(
+                _PreviewResponse(qp.A_open, qp.B1[:, i], qp.defl_C, qp.defl_points, N, h)
+                for i, h in enumerate((hf, hr)))
+            self._primed = self._fresh = False
+
+    def see(self, view):
+        """Pass the simulator's track view to the preview (look-ahead laws)."""
+        if self.preview is not None and hasattr(self.preview, "see"):
+            self.preview.see(view)
+
+    def start(self, view):
+        """Before the first sample: read the first window and compute the
+        preview's response to it (the one step that loops over the
+        horizon; the simulator calls it untimed, as a controller is set up
+        before the train moves)."""
+        self.see(view)
+        self._prime()
+
+    def _prime(self):
+        if self._shifted is not None:
+            for resp, w in zip(self._shifted, self.preview.windows()):
+                resp.start(w)
+            self._primed = self._fresh = True
+
+    def _offsets(self, x):
+        """``G x`` plus the known track's part of the rows (the preview)."""
+        qp = self.qp
+        g = qp.G @ x
+        if self.preview is None:
+            return g
+        self.preview.observe(x)
+        wf, wr = self.preview.windows()
+        if self._shifted is None:
+            if wf.size:
+                g = g + qp.W_front[:, :wf.size] @ wf
+            if wr.size:
+                g = g + qp.W_rear[:, :wr.size] @ wr
+            return g
+        rf, rr = self._shifted
+        if not self._primed:                # no start(): prime at the first call
+            self._prime()
+        if self._fresh:                     # the primed window is this sample's
+            self._fresh = False
+        else:
+            rf.shift(wf)
+            rr.shift(wr)
+        Y = rf.outputs() + rr.outputs()              # (points, outputs)
+        g[qp.defl_rows] += Y.ravel() if qp.soft_rows is not None else np.repeat(Y.ravel(), 2)
+        return g
 
     def __call__(self, x) -> np.ndarray:
         """Input u (N, V) at the state x (SI, shape (n,))."""
         qp = self.qp
-        g = qp.G @ x
-        if self.preview is not None:
-            self.preview.observe(x)
-            g = g + qp.W_rear @ self.preview.window()
+        g = self._offsets(x)
         v, ok, it = self._backend.solve(qp.lower - g, qp.upper - g)
         self.calls += 1
         self.iterations = it
         u_free = qp.F @ x
         if not ok or v is None or not np.all(np.isfinite(v[:self._nu])):
             self.failures += 1
-            self.demand = u_free
+            planned = self._planned()
+            if planned is None:
+                self.demand = u_free
+            else:
+                self.fallbacks += 1
+                self.demand = planned
         else:
             self.demand = u_free + v[:self._nu] * self._u_max
+            if qp.open_cols is not None:
+                self._plan, self._plan_age = v.copy(), 0
         u = self.demand
         if np.any(np.abs(u) > self._u_max * (1 + 1e-6)):
             self.demanded_over += 1
@@ -659,17 +985,167 @@ class QPMPC:
 
     step = __call__
 
+    def _planned(self):
+        """The last solved plan's input at this sample (open-loop part only)."""
+        qp = self.qp
+        if self._plan is None or qp.open_cols is None:
+            return None
+        self._plan_age += 1
+        j = self._plan_age
+        if j >= qp.block_of.size:
+            return None
+        cols = qp.open_cols[int(qp.block_of[j])]
+        if cols is None:
+            return None
+        u = np.zeros(self._nu)
+        idx = list(qp.tail_inputs)
+        u[idx] = self._plan[cols] * self._u_max[idx]
+        return u
+
 
 def qp_mpc(lmi: MixedLMI, bounds, solver: str = "daqp", margin: float = DEFAULT_MARGIN,
            blocks=DEFAULT_BLOCKS, points=None, name: str | None = None,
-           preview_delay: int | None = None) -> QPMPC:
+           preview_delay: int | None = None, information: Information | None = None,
+           tightening=None, inputs_at_points: bool = False, slack_edges=(),
+           closed_samples=None, open_weight: float = 1.0, soft_linear: float = 1e3,
+           soft_quadratic: float = 1e2, soft: str = "slack",
+           iter_limit: int | None = None, tail_inputs=None) -> QPMPC:
     """The QP law on the plant of ``lmi`` with ``bounds``: :func:`condense`
-    then :class:`QPMPC` (arguments as there); ``preview_delay`` (samples,
-    e.g. ``round(p.delay / lmi.Ts)``) adds a :class:`RearPreview`."""
-    qp = condense(lmi, bounds, blocks=blocks, points=points, margin=margin)
-    preview = (None if preview_delay is None
-               else RearPreview(lmi, preview_delay, qp.W_rear.shape[1]))
-    return QPMPC(qp, solver, name=name, sample_time=lmi.Ts, preview=preview)
+    then :class:`QPMPC` (arguments as there).
+
+    What the law knows of the track: ``information`` (an
+    :class:`~railvib.controllers.sampled.Information`): ``"sensors"`` (or
+    None) no preview, ``"wheelbase"`` a :class:`RearPreview` of its
+    ``rear`` samples, ``"lookahead"`` a :class:`TrackPreview`;
+    ``preview_delay`` (samples, e.g. ``round(p.delay / lmi.Ts)``) is the
+    same as ``Information.wheelbase(preview_delay)``.
+    """
+    if preview_delay is not None:
+        if information is not None:
+            raise ValueError("give preview_delay or information, not both")
+        information = Information.wheelbase(preview_delay)
+    qp = condense(lmi, bounds, blocks=blocks, points=points, margin=margin,
+                  tightening=tightening, inputs_at_points=inputs_at_points,
+                  slack_edges=slack_edges, closed_samples=closed_samples,
+                  open_weight=open_weight, soft_linear=soft_linear,
+                  soft_quadratic=soft_quadratic, soft=soft, tail_inputs=tail_inputs)
+    N = qp.W_rear.shape[1]
+    kind = "sensors" if information is None else information.kind
+    if kind == "sensors":
+        preview = None
+    elif kind == "wheelbase":
+        preview = RearPreview(lmi, information.rear, N)
+    elif kind == "lookahead":
+        preview = TrackPreview(information, N)
+    else:
+        raise ValueError(f"the QP law cannot use the information class {kind!r}")
+    return QPMPC(qp, solver, name=name, sample_time=lmi.Ts, preview=preview,
+                 iter_limit=iter_limit)
+
+
+#: Move blocking of the planning law (samples ahead): a horizon of 4095
+#: samples, about four seconds at 1 ms, several periods of the body's slowest
+#: motion (a two-second plan loses the bound on loaded-body records of
+#: ``benchmarks/bench_mpc.py``).
+PLAN_BLOCKS = tuple(2 ** i for i in range(12))
+#: Tightening of the planning law's deflection bound (a fraction of it): the
+#: deflection between constraint points and the unknown track beyond the
+#: look-ahead run above the constrained samples.
+PLAN_MARGIN = 0.05
+#: Weight of the planned open-loop inputs relative to the first move's
+#: perturbation: the plan is a certificate that the bound can be kept, not
+#: a forecast of the law's own inputs, so using it is cheap.
+PLAN_OPEN_WEIGHT = 0.003
+#: DAQP iterations per sample of the planning law; a sample that needs more
+#: applies the last solved plan's input (:attr:`QPMPC.fallbacks`).
+PLAN_ITER_LIMIT = 20
+#: The planning law's look-ahead (m of track ahead of the front wheelset):
+#: about the horizon's four seconds at the thesis's speed.
+PLAN_LOOKAHEAD_M = 220.0
+
+
+def plan_points(horizon: int) -> tuple:
+    """Constraint points of the planning law (samples ahead): every sample
+    up to 10, every 10th up to 500, every 25th up to 2000, every 50th beyond."""
+    pts = list(range(1, 11)) + list(range(15, 500, 10)) + list(range(520, 2000, 25))
+    pts += list(range(2050, horizon + 1, 50))
+    return tuple(sorted(set(j for j in pts if j <= horizon)))
+
+
+def plan_mpc(lmi: MixedLMI, bounds, information: Information | None = None,
+             solver: str = "daqp", name: str | None = None, blocks=PLAN_BLOCKS,
+             margin: float = PLAN_MARGIN, iter_limit: int | None = PLAN_ITER_LIMIT,
+             open_weight: float = PLAN_OPEN_WEIGHT, points=None) -> QPMPC:
+    r"""The planning QP law: a long plan of bounded suspension forces, with
+    what the law knows of the track in its predictions.
+
+    The same first move as :func:`qp_mpc`, ``u_0 = F_inf x + c_0`` with the
+    cost :math:`c_0^T R_\Pi c_0` (so the law *is* ``F_inf`` where no bound is
+    near), but a prediction built for the bound rather than for the ride
+    (``benchmarks/bench_mpc.py`` measures it against the clairvoyant limit
+    of :mod:`railvib.controllers.clairvoyant`):
+
+    * after the first move the plan is open loop: the two suspension
+      forces held over the blocks :data:`PLAN_BLOCKS`, the piezo stacks
+      idle (they barely move the deflection; the clairvoyant limit with the
+      forces alone is almost the same), each planned force a simple bound
+      (``closed_samples=1``, ``tail_inputs``). The plan is then one the
+      actuators can follow; the closed-loop prediction ``F_inf x_j + c``
+      asks for more than the bound between block starts, and a plan built
+      on it is optimistic. Its inputs cost :data:`PLAN_OPEN_WEIGHT` times
+      the first move's;
+    * the horizon covers several periods of the body's slowest motion,
+      and the deflection is constrained at :func:`plan_points`, each point a
+      soft row of DAQP (``soft="rows"``) bounded by ``(1 - margin) y_max``;
+    * the track velocities the law's ``information`` class knows are in the
+      prediction (sensors only: none; wheelbase: the rear wheelset's next
+      ``d`` samples; look-ahead: a track database, e.g.
+      :data:`PLAN_LOOKAHEAD_M` m, both wheelsets), updated in O(n^2) per
+      sample (:class:`_PreviewResponse`).
+
+    A sample whose QP needs more than ``iter_limit`` DAQP iterations applies
+    the last solved plan's forces for that sample (the piezo stacks idle;
+    counted in :attr:`QPMPC.fallbacks`), which bounds the step time.
+
+    Parameters
+    ----------
+    lmi : MixedLMI
+    bounds : Bounds
+    information : Information, optional
+        What the law knows (:class:`~railvib.controllers.sampled.Information`);
+        None: sensors only.
+    solver : str
+        ``"daqp"`` (the soft rows are DAQP's).
+    name : str, optional
+    blocks, margin, iter_limit, open_weight, points
+        The design (defaults :data:`PLAN_BLOCKS`, :data:`PLAN_MARGIN`,
+        :data:`PLAN_ITER_LIMIT`, :data:`PLAN_OPEN_WEIGHT`, :func:`plan_points`).
+
+    Returns
+    -------
+    QPMPC
+
+    Raises
+    ------
+    ValueError
+        For a solver other than DAQP, or a plant without suspension forces.
+    """
+    if solver != "daqp":
+        raise ValueError("the planning law's soft rows need DAQP")
+    forces = tuple(i for i, nm in enumerate(lmi.plant.inputs) if str(nm).startswith("u_"))
+    if not forces:
+        raise ValueError("the plant has no suspension forces (inputs u_*)")
+    N = sum(blocks)
+    points = plan_points(N) if points is None else points
+    kind = "sensors" if information is None else information.kind
+    if name is None:
+        extra = {"sensors": "sensors only", "wheelbase": "rear from front",
+                 "lookahead": (f"look-ahead {information.metres:g} m"
+                               if information is not None else "")}
+        name = f"QP plan ({extra[kind]})"
+    return qp_mpc(lmi, bounds, solver=solver, margin=margin, blocks=blocks, points=points,
+                  name=name, information=information, closed_samples=1, soft="rows",
+                  iter_limit=iter_limit, open_weight=open_weight, tail_inputs=forces)
 
 
 def qp_design(lmi: MixedLMI, bounds, name: str = "QP MPC", **kwargs) -> Design:
