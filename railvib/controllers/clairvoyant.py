@@ -46,9 +46,17 @@ tolerance (:data:`FORWARD_RTOL` of the bound); otherwise
 :class:`LimitError` is raised.
 
 Solvers: Clarabel (interior point, its sparse direct solver, one thread)
-by default; HiGHS (scipy's ``linprog(method="highs-ipm")``) as an
-independent route, slower on whole records, used by the tests on short
-ones.
+by default, first without iterative refinement of its linear solves (about
+half the time per iteration) and, if the forward check then fails, again
+with it; HiGHS (scipy's ``linprog(method="highs-ipm")``) as an independent
+route, slower on whole records, used by the tests on short ones.
+
+Information classes: the limit assumes the whole record. Per record there
+is no lower bound for a class that knows less (a causal law may guess
+right), so every law, of any class, is measured against this one; what the
+classes change is what their laws reach over many records
+(``benchmarks/bench_mpc.py``). Where the actuators differ (the suspension
+forces alone, ``inputs``), the limit differs per record and is computed.
 
 Units: SI (m, N, V, s).
 """
@@ -67,8 +75,8 @@ from ..track import random_track
 from .mpc import MPC_OUTPUTS
 from .sampled import Information, simulate
 
-__all__ = ["OBJECTIVES", "LP_SOLVERS", "FORWARD_RTOL", "LimitError", "Limit", "RideLimit", "ReplayLaw",
-           "record", "limit", "ride_limit"]
+__all__ = ["OBJECTIVES", "LP_SOLVERS", "FORWARD_RTOL", "LimitError", "Limit", "RideLimit",
+           "ReplayLaw", "record", "limit", "ride_limit"]
 
 #: The objectives of :func:`limit` (module doc).
 OBJECTIVES = ("peak", "exceedance")
@@ -219,11 +227,15 @@ class _Scaled:
         return U
 
 
-def _clarabel(P, c, Aall, ball, n_zero, tolerance):
+def _clarabel(P, c, Aall, ball, n_zero, tolerance, refine: bool = False):
     import clarabel
     s = clarabel.DefaultSettings()
     s.verbose, s.max_threads = False, 1
     s.tol_gap_abs = s.tol_gap_rel = s.tol_feas = float(tolerance)
+    # Without iterative refinement of each KKT solve an iteration costs about
+    # half as much; the forward check catches an answer it spoils, and the
+    # callers then solve again with it
+    s.iterative_refinement_enable = bool(refine)
     cones = [clarabel.ZeroConeT(n_zero), clarabel.NonnegativeConeT(Aall.shape[0] - n_zero)]
     sol = clarabel.DefaultSolver(sp.csc_matrix(P), c, sp.csc_matrix(Aall), ball, cones,
                                  s).solve()
@@ -280,8 +292,9 @@ def limit(plant, bounds, p: VehicleParams, duration: float, seed: int = 0,
     -----
     The peak is over the samples ``k = 0..N-1`` of the record, the ones
     :func:`~railvib.controllers.mpc_compare.summarise` counts for a law
-    (``y(0) = 0`` from rest), so it bounds every law's peak there. The exceedance objective's ``peak`` is the simulated peak
-    of its own solution, which is not the least peak.
+    (``y(0) = 0`` from rest), so it bounds every law's peak there. The
+    exceedance objective's ``peak`` is the simulated peak of its own
+    solution, which is not the least peak.
     """
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
@@ -312,12 +325,29 @@ def limit(plant, bounds, p: VehicleParams, duration: float, seed: int = 0,
     Aub = sp.vstack([sp.hstack([Cb, Z, -E]), sp.hstack([-Cb, Z, -E])], format="csc")
     bub = np.r_[rhs, rhs]
     t0 = time.perf_counter()
+    for refine in ((False, True) if solver == "clarabel" else (None,)):
+        try:
+            return _peak_solve(S, solver, objective, c, Aeq, Aub, bub, nv, ne, K, tolerance,
+                               refine, p, seed, t0)
+        except LimitError:
+            if refine in (None, True):
+                raise
+
+
+def _peak_solve(S, solver, objective, c, Aeq, Aub, bub, nv, ne, K, tolerance, refine, p, seed,
+                t0):
+    """Solve the LP of :func:`limit` and check it forward (LimitError if not)."""
+    pl, A, B2, Cy, outputs, active = S.pl, S.A, S.B2, S.Cy, S.outputs, S.active
+    N, n, y_max, ys, Ws = S.N, S.n, S.y_max, S.ys, S.Ws
+    nx, nu_ = n * N, S.m * N
+    Sx = S.Sx
     if solver == "clarabel":
         Iu = sp.hstack([sp.csr_matrix((nu_, nx)), sp.identity(nu_), sp.csr_matrix((nu_, ne))])
         Ie = sp.hstack([sp.csr_matrix((ne, nx + nu_)), sp.identity(ne)])
         Aall = sp.vstack([Aeq, Aub, Iu, -Iu, -Ie], format="csc")
         ball = np.r_[Ws, bub, np.ones(nu_), np.ones(nu_), np.zeros(ne)]
-        z, status, iters = _clarabel(sp.csc_matrix((nv, nv)), c, Aall, ball, nx, tolerance)
+        z, status, iters = _clarabel(sp.csc_matrix((nv, nv)), c, Aall, ball, nx, tolerance,
+                                     refine)
         ok = status == "Solved"
     else:
         from scipy.optimize import linprog
@@ -436,22 +466,26 @@ def ride_limit(plant, bounds, p: VehicleParams, duration: float, seed: int = 0,
     P = sp.block_diag([sp.csc_matrix((nx + nu_, nx + nu_)), 2.0 * sp.identity(N) / N],
                       format="csc")
     t0 = time.perf_counter()
-    z, status, iters = _clarabel(P, np.zeros(nv), Aall, ball, nx + N, tolerance)
-    seconds = time.perf_counter() - t0
-    active = S.active
-    if status in ("PrimalInfeasible", "AlmostPrimalInfeasible"):
-        return RideLimit(False, float("nan"), float("nan"), None, output, status, iters,
-                         seconds, active)
-    if status != "Solved" or not np.all(np.isfinite(z)):
-        raise LimitError(f"clarabel did not solve the clairvoyant ride QP: {status}")
-    U = S.inputs_of(z)
-    qp_rms = sa * float(np.sqrt(np.mean(z[nx + nu_:] ** 2)))
-    rec = simulate(ReplayLaw(U), pl, p, N * pl.Ts, seed)
-    rms = float(np.sqrt(np.mean(rec.signals[output] ** 2)))
-    y = np.vstack([rec.signals[o] for o in S.outputs]).T
-    peak = float(np.abs(y).max())
-    if abs(rms - qp_rms) > FORWARD_RTOL * max(qp_rms, sa) or np.any(
-            np.abs(y) > S.y_max[None, :] * (1 + 10 * FORWARD_RTOL)):
-        raise LimitError(f"the clairvoyant ride inputs give RMS {rms:.6g} forward, the QP "
-                         f"{qp_rms:.6g}; peak {peak:.6g} m")
-    return RideLimit(True, rms, peak, U, output, status, iters, seconds, active)
+    for refine in (False, True):
+        z, status, iters = _clarabel(P, np.zeros(nv), Aall, ball, nx + N, tolerance, refine)
+        seconds = time.perf_counter() - t0
+        if status in ("PrimalInfeasible", "AlmostPrimalInfeasible"):
+            return RideLimit(False, float("nan"), float("nan"), None, output, status, iters,
+                             seconds, S.active)
+        try:
+            if status != "Solved" or not np.all(np.isfinite(z)):
+                raise LimitError(f"clarabel did not solve the clairvoyant ride QP: {status}")
+            U = S.inputs_of(z)
+            qp_rms = sa * float(np.sqrt(np.mean(z[nx + nu_:] ** 2)))
+            rec = simulate(ReplayLaw(U), pl, p, N * pl.Ts, seed)
+            rms = float(np.sqrt(np.mean(rec.signals[output] ** 2)))
+            y = np.vstack([rec.signals[o] for o in S.outputs]).T
+            peak = float(np.abs(y).max())
+            if abs(rms - qp_rms) > FORWARD_RTOL * max(qp_rms, sa) or np.any(
+                    np.abs(y) > S.y_max[None, :] * (1 + 10 * FORWARD_RTOL)):
+                raise LimitError(f"the clairvoyant ride inputs give RMS {rms:.6g} forward, the "
+                                 f"QP {qp_rms:.6g}; peak {peak:.6g} m")
+            return RideLimit(True, rms, peak, U, output, status, iters, seconds, S.active)
+        except LimitError:
+            if refine:
+                raise
