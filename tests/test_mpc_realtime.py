@@ -188,10 +188,10 @@ def test_target_needs_all_four_criteria():
     the slow row passes."""
     import pandas as pd
     ms = 1e3 * cmp.REAL_TIME_STEP
-    good = {"step_median_ms": ms, "share_of_clipping": cmp.TARGET_SHARE,
+    good = {"step_p99_ms": ms, "share_of_clipping": cmp.TARGET_SHARE,
             "exceedances": 0, "demanded_over": 0}
     rows = {"good": good,
-            "slow": {**good, "step_median_ms": 1.01 * ms},
+            "slow": {**good, "step_p99_ms": 1.01 * ms},
             "weak": {**good, "share_of_clipping": cmp.TARGET_SHARE - 0.1},
             "passes": {**good, "exceedances": 1},
             "asks": {**good, "demanded_over": 1}}

@@ -20,6 +20,16 @@ Parts of the QP law
 * :data:`SOLVERS`: the QP solvers it can call (DAQP, OSQP, PIQP, ProxQP),
   each through its persistent, warm-startable interface; the ones not
   installed raise ImportError when asked for.
+* What the law knows of the track (its
+  :class:`~railvib.controllers.sampled.Information`): nothing ahead (no
+  preview), the rear wheelset's track from the front's
+  (:class:`RearPreview`, recovered from the states), or a track database
+  (:class:`TrackPreview`, read through the simulator's view, which refuses
+  anything beyond the class).
+* :func:`plan_mpc`: the planning law, the same first move with an open-loop
+  plan of the suspension forces over several seconds after it (module doc,
+  "The planning law"); the law ``benchmarks/bench_mpc.py`` measures against
+  the clairvoyant limit of :mod:`railvib.controllers.clairvoyant`.
 
 The problem (closed-loop paradigm)
 ----------------------------------
@@ -76,6 +86,26 @@ Hence:
   integration), and the track can drive it beyond any bound the actuators
   cannot counter; a soft bound keeps the QP feasible, and the records show
   how often the deflection actually passes the bound.
+
+The planning law (open loop after the first move)
+-------------------------------------------------
+With ``closed_samples=1`` the prediction keeps ``u_0 = F x + c_0`` and
+makes every later input a block value itself, ``u_j = c_{b(j)}`` (only
+``tail_inputs`` move; the others are zero): those inputs are then simple
+bounds ``|c_b| <= u_max`` that hold over the whole block, so the plan is
+one the actuators can follow, which the closed-loop prediction (bounded at
+the block starts only, with ``F x_j`` asking for more than the bound in
+between) is not. The cost keeps ``c_0^T R_Pi c_0`` and weights the plan's
+inputs by ``open_weight L_b R_Pi`` (restricted to ``tail_inputs``); with no
+bound near, ``c = 0`` is still optimal and the law is ``F x``. The
+deflection rows can be DAQP's soft constraints (``soft="rows"``: one
+two-sided row per point and output, each with its own penalty, no slack
+variable). The prediction's response to the known track is open loop too,
+so it shifts with the record and is updated in O(n^2) per sample
+(:class:`_PreviewResponse`) instead of the product of the rows with the
+window. A cap on DAQP's iterations (``iter_limit``) bounds the step time;
+a sample that reaches it applies the last solved plan's input for that
+sample, counted in :attr:`QPMPC.fallbacks`.
 
 Input scaling: the variables are ``c / u_max`` and ``s / y_max``, and the
 Hessian is normalised by its largest diagonal entry, so the problem is well
@@ -847,13 +877,18 @@ class QPMPC:
         Shape ``(n_u,)``: the input the QP demanded at the last call, before
         any clipping (N, V).
     failures : int
-        Calls where the solver did not report success; the law then applies
-        the unconstrained input clipped to the bounds (counted, not hidden).
+        Calls where the solver did not report success (or reached
+        ``iter_limit``); the law then applies the last solved plan's input
+        (open-loop plans, :attr:`fallbacks`) or else the unconstrained input
+        clipped to the bounds (counted, not hidden).
     demanded_over : int
         Calls where the demanded input exceeded a bound (relative tolerance
         1e-6: solver tolerance); the applied input is then clipped.
     iterations : int
         The last solve's iterations.
+    fallbacks : int
+        Calls (among ``failures``) where the law applied the last solved
+        plan's input instead (open-loop plans only).
 
     Notes
     -----
