@@ -238,3 +238,27 @@ def test_plan_law_with_lookahead_keeps_the_bound_where_the_rear_preview_does_not
     assert old["exceedances"] > 0
     assert new["exceedances"] == 0 and new["share_of_clipping"] >= 90
     assert new["demanded_over"] == 0
+
+
+def test_laws_beside_the_limit_and_their_summary(lmi, bounds, rough, p):
+    """against_limit puts the record's limit beside every law (each with its
+    class), and set_summary counts kept records against the limit's, on
+    records short enough that the bound is kept, and on a bound below the
+    limit, where neither keeps it."""
+    laws = [cmp.PassiveLaw(lmi.nu), mc.ClippedLaw(lmi.F_inf, bounds), mq.plan_mpc(lmi, bounds)]
+    rows = []
+    for seed in (0, 1):
+        df, _, lims = cmp.against_limit(laws, lmi, rough, 0.3, seed, bounds)
+        np.testing.assert_allclose(df["limit_peak"], 1e3 * lims["limit"].peak, rtol=1e-12)
+        assert np.all(df["peak_defl"] >= df["limit_peak"] * (1 - 1e-9))
+        assert set(df["information"]) == {"sensors only"}
+        rows.append(df)
+    sm = cmp.set_summary(rows, laws[2].name)
+    assert sm["n"] == 2 and sm["kept"] == sm["limit_kept"] == sm["kept_where_limit"] == 2
+    low = mc.constraint_bounds(lmi, deflection=1e-4)
+    df, _, _ = cmp.against_limit(laws[:2], lmi, rough, 0.3, 0, low)
+    sm = cmp.set_summary([df], laws[1].name)
+    assert sm["kept"] == sm["limit_kept"] == 0
+    q = cmp.record_vehicle(p, 3.0, cmp.LOADED_BODY_MASS)
+    assert q.body_mass == cmp.LOADED_BODY_MASS and q.track_roughness == 3.0 * p.track_roughness
+    assert q.body_pitch_inertia / q.body_mass == pytest.approx(p.body_pitch_inertia / p.body_mass)

@@ -102,7 +102,7 @@ deflection rows can be DAQP's soft constraints (``soft="rows"``: one
 two-sided row per point and output, each with its own penalty, no slack
 variable). The prediction's response to the known track is open loop too,
 so it shifts with the record and is updated in O(n^2) per sample
-(:class:`_PreviewResponse`) instead of the product of the rows with the
+(``_PreviewResponse``) instead of the product of the rows with the
 window. A cap on DAQP's iterations (``iter_limit``) bounds the step time;
 a sample that reaches it applies the last solved plan's input for that
 sample, counted in :attr:`QPMPC.fallbacks`.
@@ -335,7 +335,7 @@ def condense(lmi: MixedLMI, bounds, blocks=DEFAULT_BLOCKS, points=None,
     tightening : array_like, optional
         Shape (horizon,): a further tightening per sample ahead, the bound
         at sample j being ``(1 - tightening[j-1]) (1 - margin) y_max``
-        (e.g. :func:`tube_tightening`); default none.
+        (e.g. a tube growing with the unknown track); default none.
     inputs_at_points : bool
         Bound the predicted inputs ``F x_j + c_b(j)`` at the deflection
         points too (default: at the block starts only).
@@ -1136,7 +1136,7 @@ def plan_mpc(lmi: MixedLMI, bounds, information: Information | None = None,
       prediction (sensors only: none; wheelbase: the rear wheelset's next
       ``d`` samples; look-ahead: a track database, e.g.
       :data:`PLAN_LOOKAHEAD_M` m, both wheelsets), updated in O(n^2) per
-      sample (:class:`_PreviewResponse`).
+      sample (``_PreviewResponse``).
 
     A sample whose QP needs more than ``iter_limit`` DAQP iterations applies
     the last solved plan's forces for that sample (the piezo stacks idle;
