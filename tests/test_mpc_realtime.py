@@ -130,7 +130,7 @@ def test_preview_recovers_the_rear_track(lmi, bounds, p):
         x = lmi.A @ x + lmi.B2 @ u + lmi.B1 @ np.array([wf[k], wr[k]])
     assert checked >= 3
     with pytest.raises(ValueError):
-        mq.RearPreview(lmi, N - 1, N)
+        mq.RearPreview(lmi, 0, N)
 
 
 def test_qp_law_keeps_the_bounds_where_clipping_does_not(lmi, bounds, p):
@@ -188,10 +188,10 @@ def test_target_needs_all_four_criteria():
     the slow row passes."""
     import pandas as pd
     ms = 1e3 * cmp.REAL_TIME_STEP
-    good = {"step_median_ms": ms, "share_of_clipping": cmp.TARGET_SHARE,
+    good = {"step_p99_ms": ms, "share_of_clipping": cmp.TARGET_SHARE,
             "exceedances": 0, "demanded_over": 0}
     rows = {"good": good,
-            "slow": {**good, "step_median_ms": 1.01 * ms},
+            "slow": {**good, "step_p99_ms": 1.01 * ms},
             "weak": {**good, "share_of_clipping": cmp.TARGET_SHARE - 0.1},
             "passes": {**good, "exceedances": 1},
             "asks": {**good, "demanded_over": 1}}
