@@ -43,8 +43,10 @@ ACTUATORS = ("ideal", "lag", "hydraulic")
 DEFLECTION_RMS_LIMIT = 12e-3
 #: The per-sample working space as a multiple of :data:`DEFLECTION_RMS_LIMIT`
 #: (a choice: a Gaussian deflection at the RMS limit passes three times it in
-#: 0.27 % of the samples; chapter 8 shows that 12 mm per sample is passed on
-#: the thesis's own track by every law, passive included).
+#: 0.27 % of the samples). Whether 12 mm could be held at every sample is a
+#: question of the information a law has, not of the car: the real-time page
+#: computes the clairvoyant limit on the thesis's track
+#: (:mod:`railvib.controllers.clairvoyant`).
 DEFLECTION_PEAK_FACTOR = 3.0
 
 

@@ -39,6 +39,8 @@ SKIP_DIRS = {"__pycache__", ".ipynb_checkpoints"}
 
 #: (path relative to the project root, number as written) -> why it is not a result.
 ALLOWED = {
+    ("railvib/controllers/mpc_compare.py", "3.5"):
+        "a roughness factor of the real-time record set (issue 28), not a printed result",
     ("railvib/params.py", "8.45"):
         "Appendix A input: first bending frequency (also printed in the section 4.6 table)",
     ("railvib/params.py", "13.5"):

@@ -20,9 +20,12 @@ to the inverse square of that "expected value" (q_2 = 1/0.012^2 of Table
 forces of Tables 6.3 and 8.4 lie below 12 mm and 4 kN, while the peaks of a
 Gaussian signal are about three times its RMS), and on the thesis's track
 the passive vehicle's RMS deflection is already close to 12 mm: read as a
-per-sample bound, 12 mm is crossed by every law, passive or active, on the
-thesis's own track, the QP law that minimises the predicted excess
-included (``benchmarks/bench_mpc.py`` counts it). So the
+per-sample bound, 12 mm is crossed on the thesis's own track by the causal
+laws of the sensors-only class. It is not beyond the car: with the whole
+record known an input sequence within the force bounds holds it (the
+clairvoyant limit of :mod:`railvib.controllers.clairvoyant`, computed on the
+real-time page), so a per-sample 12 mm is a matter of the information a law
+has. The book keeps the thesis's reading of its own tables: the
 12 mm is read as the RMS limit (:data:`~railvib.setup.DEFLECTION_RMS_LIMIT`) and the
 per-sample working space is three times it,
 :data:`DEFLECTION_MAX` = 36 mm (:data:`~railvib.setup.DEFLECTION_PEAK_FACTOR` = 3, our

@@ -102,8 +102,7 @@ LOADED_BODY_MASS = 48000.0
 #: The record set of ``benchmarks/bench_mpc.py``: label -> (roughness as a
 #: multiple of the thesis's, body mass in kg or None for the thesis's): three,
 #: three and a half and four times the roughness, and the loaded body at three.
-RECORD_SET = {f"{f:g}x": (f, None)
-              for f in (ROUGH_FACTOR, ROUGH_FACTOR + 0.5, ROUGH_FACTOR + 1.0)}
+RECORD_SET = {f"{f:g}x": (f, None) for f in (3.0, 3.5, 4.0)}
 RECORD_SET["48 t, 3x"] = (ROUGH_FACTOR, LOADED_BODY_MASS)
 #: Seeds per condition of :data:`RECORD_SET`.
 SEEDS = 12

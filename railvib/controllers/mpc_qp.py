@@ -344,6 +344,20 @@ def condense(lmi: MixedLMI, bounds, blocks=DEFAULT_BLOCKS, points=None,
         (per output): a point ``j`` is in the group of the edges below it.
         Default none: one slack per output, the worst predicted exceedance
         over the whole horizon.
+    closed_samples : int, optional
+        Samples ahead over which the prediction keeps the gain, ``u_j = F x_j
+        + c_b(j)`` (a block start in 1..horizon; default the whole horizon).
+        After them every input is a block value itself (the planning law of
+        the module doc, ``closed_samples=1``).
+    open_weight : float
+        Factor on the cost of the open-loop block values (the planning law).
+    soft : str
+        ``"slack"`` (a slack variable per output and group of points) or
+        ``"rows"`` (DAQP's soft constraints: each deflection row with its own
+        penalty, no slack variable).
+    tail_inputs : sequence of int, optional
+        The inputs that move after ``closed_samples`` (indices into the
+        plant's inputs; default all).
 
     Returns
     -------
@@ -870,6 +884,9 @@ class QPMPC:
         the cost is unchanged, so the law is still ``F_inf x`` where no bound
         is near. The law's ``information`` is the preview's (sensors only
         without one).
+    iter_limit : int, optional
+        Cap on the solver's iterations per step (DAQP); a step that reaches
+        it counts as a failure (:attr:`failures`). Default none.
 
     Attributes
     ----------
