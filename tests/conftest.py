@@ -140,5 +140,20 @@ class Printed:
 
 
 @pytest.fixture(scope="session")
+def lmi(p, cal):
+    """The mixed H2/H-infinity LMI of section 8.5 on the sampled model with the
+    piezo inputs (configuration 3), shared by the constrained and real-time MPC tests."""
+    from railvib.controllers import mpc
+    return mpc.MixedLMI(mpc.discrete_model(p, cal.piezo(), cal.configuration(3)))
+
+
+@pytest.fixture(scope="session")
+def bounds(lmi):
+    """The input and deflection bounds of the constrained laws for :func:`lmi`."""
+    from railvib.controllers import mpc_constrained as mc
+    return mc.constraint_bounds(lmi)
+
+
+@pytest.fixture(scope="session")
 def printed():
     return Printed()

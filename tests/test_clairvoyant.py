@@ -26,16 +26,6 @@ DURATION = 1.0
 
 
 @pytest.fixture(scope="module")
-def lmi(p, cal):
-    return mpc.MixedLMI(mpc.discrete_model(p, cal.piezo(), cal.configuration(3)))
-
-
-@pytest.fixture(scope="module")
-def bounds(lmi):
-    return mc.constraint_bounds(lmi)
-
-
-@pytest.fixture(scope="module")
 def rough(p):
     return cmp.rough_track(p)
 

@@ -21,16 +21,6 @@ TOL = 1e-5
 
 
 @pytest.fixture(scope="module")
-def lmi(p, cal):
-    return mpc.MixedLMI(mpc.discrete_model(p, cal.piezo(), cal.configuration(3)))
-
-
-@pytest.fixture(scope="module")
-def bounds(lmi):
-    return mc.constraint_bounds(lmi)
-
-
-@pytest.fixture(scope="module")
 def clmi(lmi, bounds):
     return mc.ConstrainedLMI(lmi, bounds)
 

@@ -20,16 +20,6 @@ from railvib.track import random_track
 
 
 @pytest.fixture(scope="module")
-def lmi(p, cal):
-    return mpc.MixedLMI(mpc.discrete_model(p, cal.piezo(), cal.configuration(3)))
-
-
-@pytest.fixture(scope="module")
-def bounds(lmi):
-    return mc.constraint_bounds(lmi)
-
-
-@pytest.fixture(scope="module")
 def qp(lmi, bounds):
     return mq.condense(lmi, bounds)
 
