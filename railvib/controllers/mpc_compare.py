@@ -96,12 +96,13 @@ COLUMNS = {"acc_C": "acc C (%g)", "share_of_clipping": "share of clipping's gain
            "step_max_ms": "step worst (ms)", "cpu_p99_ms": "CPU p99 (ms)",
            "limit_peak": "clairvoyant peak (mm)"}
 
-#: The body mass of the loaded car (kg): the top of the Monte Carlo's mass
+#: The body mass of the loaded car in kg, the top of the Monte Carlo's mass
 #: range (:class:`railvib.robustness.Ranges`, empty to crush-laden).
 LOADED_BODY_MASS = 48000.0
-#: The record set of ``benchmarks/bench_mpc.py``: label -> (roughness as a
-#: multiple of the thesis's, body mass in kg or None for the thesis's): three,
-#: three and a half and four times the roughness, and the loaded body at three.
+#: The record set of ``benchmarks/bench_mpc.py``, each label with the roughness
+#: as a multiple of the thesis's and the body mass in kg (None for the
+#: thesis's): three, three and a half and four times the roughness, and the
+#: loaded body at three.
 RECORD_SET = {f"{f:g}x": (f, None) for f in (3.0, 3.5, 4.0)}
 RECORD_SET["48 t, 3x"] = (ROUGH_FACTOR, LOADED_BODY_MASS)
 #: Seeds per condition of :data:`RECORD_SET`.

@@ -1095,12 +1095,12 @@ def qp_mpc(lmi: MixedLMI, bounds, solver: str = "daqp", margin: float = DEFAULT_
                  iter_limit=iter_limit)
 
 
-#: Move blocking of the planning law (samples ahead): a horizon of 4095
+#: Move blocking of the planning law, in samples ahead, over a horizon of 4095
 #: samples, about four seconds at 1 ms, several periods of the body's slowest
 #: motion (a two-second plan loses the bound on loaded-body records of
 #: ``benchmarks/bench_mpc.py``).
 PLAN_BLOCKS = tuple(2 ** i for i in range(12))
-#: Tightening of the planning law's deflection bound (a fraction of it): the
+#: Tightening of the planning law's deflection bound, as a fraction of it; the
 #: deflection between constraint points and the unknown track beyond the
 #: look-ahead run above the constrained samples.
 PLAN_MARGIN = 0.05
@@ -1111,8 +1111,8 @@ PLAN_OPEN_WEIGHT = 0.003
 #: DAQP iterations per sample of the planning law; a sample that needs more
 #: applies the last solved plan's input (:attr:`QPMPC.fallbacks`).
 PLAN_ITER_LIMIT = 20
-#: The planning law's look-ahead (m of track ahead of the front wheelset):
-#: about the horizon's four seconds at the thesis's speed.
+#: The planning law's look-ahead in metres of track ahead of the front
+#: wheelset, about the horizon's four seconds at the thesis's speed.
 PLAN_LOOKAHEAD_M = 220.0
 
 
