@@ -32,6 +32,7 @@ parts:
           - file: chapters/api/controllers_mpc
           - file: chapters/api/controllers_mpc_constrained
           - file: chapters/api/controllers_mpc_realtime
+          - file: chapters/api/controllers_mpc_limit
           - file: chapters/api/studies
           - file: chapters/api/thesis_printed
           - file: chapters/api/thesis_record
